@@ -1,0 +1,273 @@
+"""Assembly of the KED system of a flexible parallel robot (paper (7)–(13)).
+
+Each limb's flexible link runs from the cylinder exit C_m (clamped to the rigid oscillating rod:
+displacement and angle zero, curvature free) to the spherical joint S_m (curvature zero: no moment,
+no torque; angles free; displacement tied to the platform by paper (10),
+u_S = Δp + Δθ × (S_m − p)). The system coordinates are
+
+    h_q = [h_0, x_1, …, x_n],   h_0 = (Δp, Δθ) the platform's small displacement (fixed frame),
+
+with x_m the free DOF of link m in its local frame. The matrices have the block-arrow shape of
+:mod:`elastokin.arrow`.
+
+All elements of a link have the same length L_e = (L_m − l_o) / n_e, so the assembled link
+matrices are a diagonal scaling of reference matrices assembled once (see
+:func:`elastokin.elements.scale_factors`): per step only the scale vectors, the tip transfer
+matrices T_m and the loads change, and everything is batched over the limbs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import elements
+from .arrow import ArrowMatrix
+from .elements import BeamProperties
+
+_STRAINS = {"axial_strain": 1, "curvature_v": 2, "curvature_w": 2, "twist_rate": 1}
+
+
+@dataclass(frozen=True, eq=False)
+class LinkModel:
+    """Reference matrices and DOF bookkeeping of one link of ``n_elements`` equal elements.
+
+    The full link vector ζ is node-major (node 0 at the cylinder exit, node n_e at the spherical
+    joint), with the element's node-DOF order. ``free`` are the indices that stay unknowns,
+    ``tip`` the three displacement DOF at the spherical joint (tied to the platform).
+    """
+
+    kind: str
+    n_elements: int
+    props: BeamProperties
+    dofs_per_node: int
+    M_hat: np.ndarray
+    K_hat: np.ndarray
+    free: np.ndarray
+    tip: np.ndarray
+    node_fraction: np.ndarray      # (n_nodes,) position of each node along the link, 0…1
+    station_fraction: np.ndarray   # (n_stations,) stress stations along the link, 0…1
+    recovery: dict                 # quantity -> (n_stations, N) reference recovery matrix
+
+    @property
+    def n_dof(self) -> int:
+        """Size of the full link vector."""
+        return self.M_hat.shape[0]
+
+    def tiled(self, per_node: np.ndarray) -> np.ndarray:
+        """A per-node-DOF array (..., dpn) repeated over the link's nodes: (..., N)."""
+        return np.tile(per_node, self.n_elements + 1)
+
+
+def link_model(kind: str, n_elements: int, props: BeamProperties,
+               stations_per_element: int = 2) -> LinkModel:
+    """Assemble the reference matrices of a link and its constraint bookkeeping."""
+    lay = elements.layout(kind)
+    dpn = lay.dofs_per_node
+    n_nodes = n_elements + 1
+    N = dpn * n_nodes
+    Me, Ke = elements.reference_matrices(kind)
+    M_hat, K_hat = np.zeros((N, N)), np.zeros((N, N))
+    for e in range(n_elements):
+        idx = slice(e * dpn, (e + 2) * dpn)
+        M_hat[idx, idx] += Me
+        K_hat[idx, idx] += Ke
+
+    disp, angle, curv = lay.displacement_dofs, lay.angle_dofs, lay.curvature_dofs
+    clamped = np.concatenate([disp, angle])                 # node 0
+    tip = n_elements * dpn + disp
+    tip_zero = n_elements * dpn + curv                      # no moment, no torque at S_m
+    fixed = np.concatenate([clamped, tip, tip_zero])
+    free = np.setdiff1d(np.arange(N), fixed)
+
+    xi = np.linspace(0.0, 1.0, stations_per_element + 1)
+    rows = elements.strain_recovery(kind, xi)
+    n_st = n_elements * stations_per_element + 1
+    recovery = {}
+    for quantity in _STRAINS:
+        B = np.zeros((n_st, N))
+        for e in range(n_elements):
+            # the last element also contributes its far end (the spherical joint)
+            k = stations_per_element + (1 if e == n_elements - 1 else 0)
+            B[e * stations_per_element: e * stations_per_element + k,
+              e * dpn:(e + 2) * dpn] = rows[quantity][:k]
+        recovery[quantity] = B
+    return LinkModel(
+        kind=kind, n_elements=n_elements, props=props, dofs_per_node=dpn,
+        M_hat=M_hat, K_hat=K_hat, free=free, tip=tip,
+        node_fraction=np.linspace(0.0, 1.0, n_nodes),
+        station_fraction=np.linspace(0.0, 1.0, n_st), recovery=recovery,
+    )
+
+
+def local_frames(direction: np.ndarray) -> np.ndarray:
+    """Local frames of links along unit vectors ``direction`` (..., 3): (..., 3, 3), columns x y z.
+
+    x = e; y = normalize(Z × e), or normalize(Y × e) when e is within 8° of Z; z = x × y. For the
+    reference robot (limbs near X) y lies in the plane of limb 1's motion and z points up.
+    """
+    e = np.asarray(direction, float)
+    helper = np.broadcast_to(np.array([0.0, 0.0, 1.0]), e.shape).copy()
+    near_z = np.abs(e[..., 2]) > 0.99
+    helper[near_z] = (0.0, 1.0, 0.0)
+    y = np.cross(helper, e)
+    y /= np.linalg.norm(y, axis=-1, keepdims=True)
+    z = np.cross(e, y)
+    return np.stack([e, y, z], axis=-1)
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """[v]×, the cross-product matrix of v (..., 3): (..., 3, 3)."""
+    S = np.zeros(v.shape + (3,))
+    S[..., 0, 1], S[..., 0, 2], S[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    return S - np.swapaxes(S, -1, -2)
+
+
+def tip_transfer(frames: np.ndarray, arms: np.ndarray) -> np.ndarray:
+    """T_m (..., 3, 6): the local displacement of S_m from h_0 = (Δp, Δθ), paper (10).
+
+    u_S = Δp + Δθ × r_m = [I, −[r_m]×] h_0 in the fixed frame, then rotated into the link frame.
+    """
+    G = np.concatenate([np.broadcast_to(np.eye(3), arms.shape + (3,)), -skew(arms)], axis=-1)
+    return np.swapaxes(frames, -1, -2) @ G
+
+
+@dataclass(frozen=True, eq=False)
+class StructureHistory:
+    """The instantaneous structure at every instant: the data that the system matrices need.
+
+    Shapes: n_t instants, n_l limbs, N link DOF.
+    """
+
+    element_length: np.ndarray     # (n_t, n_l) m
+    frames: np.ndarray             # (n_t, n_l, 3, 3)
+    transfer: np.ndarray           # (n_t, n_l, 3, 6)
+    link_load_field: np.ndarray    # (n_t, n_l, N) nodal (g − a_r), local frame, m/s^2 and 1/s^2
+    platform_mass: np.ndarray      # (n_t, 6, 6) M_0 = diag(m I, R I_B Rᵀ)
+    platform_load: np.ndarray      # (n_t, 6) weight minus nominal inertia wrench
+
+    @property
+    def n_instants(self) -> int:
+        return self.element_length.shape[0]
+
+
+def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistory:
+    """Precompute the instantaneous structure along a trajectory.
+
+    Parameters
+    ----------
+    link : LinkModel
+    mechanism : elastokin.mechanism.Mechanism
+    poses : elastokin.trajectory.PoseHistory
+    kin : elastokin.kinematics.LimbKinematics
+    """
+    l_o = mechanism.cylinder_length
+    exposed = kin.length - l_o
+    Le = exposed / link.n_elements
+    frames = local_frames(kin.direction)
+    transfer = tip_transfer(frames, kin.arm)
+
+    # Nominal acceleration of the link's material points: linear in the distance s from A_m,
+    # a(s) = L̈ e + 2 L̇ ė + s ë (DESIGN §2), so nodal values and one slope describe it exactly.
+    s_nodes = l_o + exposed[..., None] * link.node_fraction          # (n_t, n_l, n_nodes)
+    a_nodes = kin.point_acceleration(s_nodes[..., None])
+    field = mechanism.gravity - a_nodes                                # (n_t, n_l, n_nodes, 3)
+    RT = np.swapaxes(frames, -1, -2)[:, :, None]                       # (n_t, n_l, 1, 3, 3)
+    field_local = (RT @ field[..., None])[..., 0]
+    slope_local = (np.swapaxes(frames, -1, -2) @ (-kin.direction_acceleration)[..., None])[..., 0]
+
+    lay = elements.layout(link.kind)
+    dpn = lay.dofs_per_node
+    load = np.zeros(field_local.shape[:3] + (dpn,))
+    load[..., lay.displacement_dofs] = field_local
+    # the field's slope d/dx onto the angle DOF: θ_z = v′, θ_y = −w′
+    load[..., lay.index("theta_z")] = slope_local[..., None, 1]
+    load[..., lay.index("theta_y")] = -slope_local[..., None, 2]
+    link_load = load.reshape(load.shape[0], load.shape[1], -1)
+
+    platform = mechanism.platform
+    R = poses.rotation
+    I_world = R @ platform.inertia @ np.swapaxes(R, -1, -2)
+    n_t = R.shape[0]
+    M0 = np.zeros((n_t, 6, 6))
+    M0[:, :3, :3] = platform.mass * np.eye(3)
+    M0[:, 3:, 3:] = I_world
+    w, dw = poses.angular_velocity, poses.angular_acceleration
+    Iw = (I_world @ w[..., None])[..., 0]
+    Q0 = np.concatenate([
+        platform.mass * (mechanism.gravity - poses.acceleration),
+        -((I_world @ dw[..., None])[..., 0] + np.cross(w, Iw)),
+    ], axis=-1)
+    return StructureHistory(Le, frames, transfer, link_load, M0, Q0)
+
+
+class SystemAssembler:
+    """Builds M_q, K_q (as :class:`ArrowMatrix`) and Q_q at any instant of a structure history."""
+
+    def __init__(self, link: LinkModel, structure: StructureHistory):
+        self.link = link
+        self.structure = structure
+        f, c = link.free, link.tip
+        self._M = (link.M_hat[np.ix_(f, f)], link.M_hat[np.ix_(f, c)], link.M_hat[np.ix_(c, c)])
+        self._K = (link.K_hat[np.ix_(f, f)], link.K_hat[np.ix_(f, c)], link.K_hat[np.ix_(c, c)])
+
+    @property
+    def n_dof(self) -> int:
+        n_l = self.structure.element_length.shape[1]
+        return 6 + n_l * self.link.free.size
+
+    def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""
+        Le = self.structure.element_length[k]
+        t, s = elements.scale_factors(self.link.kind, self.link.props, Le)
+        dpn = self.link.dofs_per_node
+        return self.link.tiled(t[..., :dpn]), self.link.tiled(s[..., :dpn])
+
+    def _arrow(self, blocks, scale, T, head) -> ArrowMatrix:
+        ff, fc, cc = blocks
+        f, c = self.link.free, self.link.tip
+        sf, sc = scale[:, f], scale[:, c]
+        body = sf[:, :, None] * ff * sf[:, None, :]
+        coupling = (sf[:, :, None] * fc * sc[:, None, :]) @ T
+        tipblock = sc[:, :, None] * cc * sc[:, None, :]
+        head = head + np.einsum("kai,kab,kbj->ij", T, tipblock, T)
+        return ArrowMatrix(head, coupling, body)
+
+    def matrices(self, k: int) -> tuple[ArrowMatrix, ArrowMatrix]:
+        """(M_q, K_q) at instant k."""
+        t, s = self.scales(k)
+        T = self.structure.transfer[k]
+        M = self._arrow(self._M, t, T, self.structure.platform_mass[k])
+        K = self._arrow(self._K, s, T, np.zeros((6, 6)))
+        return M, K
+
+    def load(self, k: int, mass_scale: np.ndarray | None = None) -> np.ndarray:
+        """Q_q at instant k: the links' consistent gravity and inertia loads (paper (6),
+        F_3 = −M_e δ̈_r) and the platform's weight and nominal inertia wrench."""
+        t = self.scales(k)[0] if mass_scale is None else mass_scale
+        g = self.structure.link_load_field[k]
+        F = t * np.einsum("ij,kj->ki", self.link.M_hat, t * g)
+        T = self.structure.transfer[k]
+        Q0 = self.structure.platform_load[k] + np.einsum("kai,ka->i", T, F[:, self.link.tip])
+        return np.concatenate([Q0, F[:, self.link.free].ravel()])
+
+    def link_dofs(self, q: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """Full link vectors ζ (len(k), n_l, N) from system vectors q (len(k), n_dof) at instants k."""
+        n_l = self.structure.element_length.shape[1]
+        zeta = np.zeros((len(k), n_l, self.link.n_dof))
+        zeta[:, :, self.link.free] = q[:, 6:].reshape(len(k), n_l, -1)
+        zeta[:, :, self.link.tip] = np.einsum("tkaj,tj->tka", self.structure.transfer[k], q[:, :6])
+        return zeta
+
+    def strains(self, q: np.ndarray, k: np.ndarray) -> dict[str, np.ndarray]:
+        """u′, v″, w″, φ′ at the stress stations: arrays (len(k), n_l, n_stations), SI units."""
+        zeta = self.link_dofs(q, k)
+        lay = elements.layout(self.link.kind)
+        d = self.link.tiled(np.asarray(lay.derivative_order, float))
+        Le = self.structure.element_length[k][..., None]
+        out = {}
+        for quantity, order in _STRAINS.items():
+            scaled = zeta * Le ** (d - order)
+            out[quantity] = np.einsum("sj,tkj->tks", self.link.recovery[quantity], scaled)
+        return out

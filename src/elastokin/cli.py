@@ -1,0 +1,113 @@
+"""Command line: ``elastokin run`` and ``elastokin modes``.
+
+Errors that bad input causes are printed as one line, ``elastokin: error: …``, with exit status 2;
+nothing is written at the output path.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time as clock
+
+import numpy as np
+
+from . import __version__
+from .errors import ElastokinError
+
+
+class _Progress:
+    """A one-line progress bar on a terminal; silent otherwise."""
+
+    def __init__(self, total: int, stream=sys.stderr):
+        self.total, self.stream = total, stream
+        self.enabled = stream.isatty()
+        self.start, self.last = clock.perf_counter(), -1.0
+
+    def __call__(self, k: int) -> None:
+        now = clock.perf_counter()
+        if not self.enabled or (now - self.last < 0.1 and k < self.total):
+            return
+        self.last = now
+        done = int(30 * k / self.total)
+        self.stream.write(f"\r[{'#' * done}{'.' * (30 - done)}] step {k}/{self.total} "
+                          f"{now - self.start:5.1f} s")
+        if k == self.total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="elastokin", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"elastokin {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    overrides = argparse.ArgumentParser(add_help=False)
+    overrides.add_argument("--set", dest="overrides", action="append", default=[],
+                           metavar="KEY=VALUE",
+                           help="override a configuration value, e.g. section.radius=0.002")
+
+    run = sub.add_parser("run", parents=[overrides], help="simulate one case to a netCDF file")
+    run.add_argument("config", help="case configuration (YAML)")
+    run.add_argument("-o", "--output", required=True, help="netCDF file to write")
+
+    modes = sub.add_parser("modes", parents=[overrides],
+                           help="print the lowest natural frequencies")
+    modes.add_argument("config", help="case configuration (YAML)")
+    modes.add_argument("--time", type=float, nargs="+", default=[0.0], metavar="T",
+                       help="instants along the trajectory, s (default 0)")
+    modes.add_argument("-n", "--n-modes", type=int, default=None,
+                       help="number of modes (default: modal.n_modes of the configuration)")
+    return parser
+
+
+def _run(args) -> None:
+    from .config import load_case
+    from .dataset import to_dataset, write_dataset
+    from .solver import simulate
+
+    case = load_case(args.config, args.overrides)
+    n_steps = case.integration.n_steps(case.trajectory.duration)
+    start = clock.perf_counter()
+    result = simulate(case, progress=_Progress(n_steps))
+    path = write_dataset(to_dataset(case, result), args.output)
+    peak = result.equivalent_stress.max()
+    print(f"{case.name}: {n_steps} steps, {result.n_dof} DOF, "
+          f"{clock.perf_counter() - start:.2f} s; max |displacement error| "
+          f"{np.abs(result.displacement_error[:, :3]).max() * 1e6:.3f} um, max equivalent stress "
+          f"{peak / 1e6:.3f} MPa, f1(t=0) {result.natural_frequency[0, 0]:.2f} Hz -> {path}")
+
+
+def _modes(args) -> None:
+    from .config import load_case
+    from .solver import build_assembler, frequencies_at, limb_kinematics, nominal_motion
+
+    case = load_case(args.config, args.overrides)
+    n_modes = args.n_modes or case.modal.n_modes
+    times = np.asarray(args.time, float)
+    bad = times[(times < 0) | (times > case.trajectory.duration)]
+    if bad.size:
+        raise ElastokinError(f"--time: expected instants in [0, {case.trajectory.duration:g}] s, "
+                             f"got {bad[0]:g}")
+    poses = nominal_motion(case, times)
+    assembler = build_assembler(case, poses, limb_kinematics(case, poses))
+    if not 1 <= n_modes <= assembler.n_dof:
+        raise ElastokinError(f"--n-modes: expected 1…{assembler.n_dof}, got {n_modes}")
+    freq = frequencies_at(assembler, range(len(times)), n_modes, times)
+    print(f"natural frequencies of {case.name!r}, Hz ({assembler.n_dof} DOF)")
+    print("mode " + "".join(f"{f't = {t:g} s':>14}" for t in times))
+    for i in range(n_modes):
+        print(f"{i + 1:4d} " + "".join(f"{f:14.3f}" for f in freq[:, i]))
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        {"run": _run, "modes": _modes}[args.command](args)
+    except ElastokinError as exc:
+        print(f"elastokin: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

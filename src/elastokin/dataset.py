@@ -1,0 +1,141 @@
+"""The case dataset: names, units and attributes, atomic netCDF writing and reading.
+
+One case → one :class:`xarray.Dataset`. Every variable has ``units`` and ``long_name``; the global
+attributes hold the full configuration (YAML), the package version and the conventions, so each
+file can be traced to what produced it.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+from .config import Case
+from .solver import CaseResult
+
+COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
+COMPONENT_UNITS = {
+    "displacement": ("m", "rad"), "velocity": ("m/s", "rad/s"), "acceleration": ("m/s^2", "rad/s^2")
+}
+
+CONVENTIONS = (
+    "Fixed frame O-XYZ at the base centre, +X towards the platform. Platform orientation "
+    "R = Rz(gamma) Ry(beta) Rx(alpha) (fixed axes X, Y, Z). Platform errors h_0 = (dx, dy, dz, "
+    "rx, ry, rz): small displacement of the platform reference point B and small rotation "
+    "vector, both in the fixed frame, elastic part only (actual minus nominal motion). Link "
+    "local frame: x along the limb from the base joint A_m to the spherical joint S_m, "
+    "y = normalize(Z x e), z = x cross y. Stations: fraction of the exposed link from the "
+    "cylinder exit (0) to the spherical joint (1). KED: elastic-rigid coupling neglected."
+)
+
+
+def _var(dims, data, units, long_name, **attrs):
+    return (dims, np.asarray(data), {"units": units, "long_name": long_name, **attrs})
+
+
+def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
+    """The self-describing dataset of one simulated case."""
+    mech = case.mechanism
+    data_vars = {}
+    for quantity, values in (("displacement", result.displacement_error),
+                             ("velocity", result.velocity_error),
+                             ("acceleration", result.acceleration_error)):
+        lin, ang = COMPONENT_UNITS[quantity]
+        data_vars[f"{quantity}_error"] = _var(
+            ("time", "component"), values, f"{lin} (x, y, z); {ang} (rx, ry, rz)",
+            f"platform {quantity} error", description=f"elastic {quantity} of the platform: "
+            "translation of B and small rotation, fixed frame")
+        data_vars[f"{quantity}_error_magnitude"] = _var(
+            ("time",), np.linalg.norm(values[:, :3], axis=1), lin,
+            f"platform translational {quantity} error magnitude")
+    peak = result.equivalent_stress.max(axis=2)
+    data_vars.update(
+        platform_position=_var(("time", "axis"), result.platform_position, "m",
+                               "nominal position of the platform reference point B"),
+        limb_length=_var(("time", "limb"), result.limb_length, "m",
+                         "limb length from base joint A_m to spherical joint S_m"),
+        exposed_length=_var(("time", "limb"), result.exposed_length, "m",
+                            "exposed (flexible) length of the expansion link"),
+        condition_number=_var(("time",), result.condition_number, "1",
+                              "condition number of the 6x6 wrench matrix"),
+        actuator_force=_var(("time", "limb"), result.actuator_force, "N",
+                            "rigid-body actuator force along the limb",
+                            description="inverse dynamics of the rigid platform (weight and "
+                            "inertia; link masses neglected), tension positive"),
+        equivalent_stress=_var(("time", "limb", "station"), result.equivalent_stress, "Pa",
+                               "von Mises equivalent stress in the link",
+                               formula=case.stress_formula),
+        max_equivalent_stress=_var(("time", "limb"), peak, "Pa",
+                                   "maximum equivalent stress along the link"),
+        peak_equivalent_stress=_var(("limb",), peak.max(axis=0), "Pa",
+                                    "maximum equivalent stress along the link over time"),
+        natural_frequency=_var(("modal_time", "mode"), result.natural_frequency, "Hz",
+                               "natural frequency of the instantaneous structure"),
+    )
+    coords = {
+        "time": ("time", result.time, {"units": "s", "long_name": "time"}),
+        "component": ("component", list(COMPONENTS),
+                      {"long_name": "platform error component"}),
+        "axis": ("axis", ["x", "y", "z"], {"long_name": "fixed-frame axis"}),
+        "limb": ("limb", list(mech.limb_names), {"long_name": "limb"}),
+        "station": ("station", result.station_fraction,
+                    {"units": "1", "long_name": "position along the exposed link",
+                     "description": "0 at the cylinder exit, 1 at the spherical joint"}),
+        "mode": ("mode", np.arange(1, result.natural_frequency.shape[1] + 1),
+                 {"long_name": "mode number"}),
+        "modal_time": ("modal_time", result.modal_time,
+                       {"units": "s", "long_name": "time of the modal analysis"}),
+    }
+    if result.constraint_force.shape[1]:
+        names = [mech.limbs[k].name for k in mech.revolute_limbs]
+        coords["revolute_limb"] = ("revolute_limb", names, {"long_name": "R-P-S limb"})
+        data_vars["constraint_force"] = _var(
+            ("time", "revolute_limb"), result.constraint_force, "N",
+            "rigid-body constraint force along the revolute axis at the spherical joint")
+    a, b = result.rayleigh
+    attrs = {
+        "title": f"elastokin KED case {case.name!r}",
+        "case": case.name,
+        "configuration": case.text,
+        "elastokin_version": __version__,
+        "conventions": CONVENTIONS,
+        "element": case.discretization.element,
+        "elements_per_link": case.discretization.elements_per_link,
+        "n_dof": result.n_dof,
+        "rayleigh_mass_coefficient": a,
+        "rayleigh_stiffness_coefficient": b,
+        "damping_frequencies_hz": np.asarray(result.damping_frequencies),
+        "link_material": mech.link_material.name,
+        "platform_material": mech.platform.material.name,
+        "platform_mass_kg": mech.platform.mass,
+        "link_radius_m": mech.section.radius,
+        "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+    }
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+
+
+def write_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
+    """Write ``ds`` to netCDF at ``path`` atomically: a crash never leaves a partial file there."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_dataset(path: str | os.PathLike) -> xr.Dataset:
+    """Read a case dataset fully into memory (the file is closed on return)."""
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()

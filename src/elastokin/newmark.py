@@ -1,0 +1,101 @@
+"""Newmark-β time integration of M(t) ü + C(t) u̇ + K(t) u = Q(t).
+
+Independent of the mechanism: the system is a callable that returns the matrices and the load at
+a step, so time-varying coefficients (the KED "instantaneous structure") are re-evaluated at every
+step. Matrices may be dense arrays or :class:`~elastokin.arrow.ArrowMatrix`; anything with ``@``,
+``+``, scalar ``*`` and :func:`elastokin.arrow.solve` works.
+
+Book notation (Bathe, *Finite Element Procedures*, §9.2.4): with step ``dt`` and parameters
+``beta``, ``gamma``,
+
+    a_0 = 1/(β dt²), a_1 = γ/(β dt), a_2 = 1/(β dt), a_3 = 1/(2β) − 1, a_4 = γ/β − 1,
+    a_5 = dt (γ/(2β) − 1),
+    K̂ = K + a_1 C + a_0 M,
+    Q̂ = Q_{n+1} + M (a_0 u_n + a_2 u̇_n + a_3 ü_n) + C (a_1 u_n + a_4 u̇_n + a_5 ü_n),
+    u_{n+1} = K̂⁻¹ Q̂, ü_{n+1} = a_0 (u_{n+1} − u_n) − a_2 u̇_n − a_3 ü_n,
+    u̇_{n+1} = u̇_n + dt ((1 − γ) ü_n + γ ü_{n+1}).
+
+γ = 1/2, β = 1/4 (average acceleration) is second-order accurate, unconditionally stable and
+conserves the energy of an undamped, unforced constant system.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from .arrow import solve
+
+#: ``system(k) -> (M, C, K, Q)`` at step k (time k·dt); C may be None (no damping).
+SystemAtStep = Callable[[int], tuple]
+
+
+@dataclass(frozen=True)
+class NewmarkResult:
+    """Histories of shape (n_steps + 1, n_dof): displacement, velocity, acceleration."""
+
+    displacement: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+
+
+def initial_acceleration(M, C, K, Q, u0, v0) -> np.ndarray:
+    """ü_0 = M⁻¹ (Q − C u̇_0 − K u_0), the acceleration consistent with the initial state."""
+    r = Q - K @ u0
+    if C is not None:
+        r = r - C @ v0
+    return solve(M, r)
+
+
+def integrate(system: SystemAtStep, n_steps: int, dt: float, u0, v0, *, beta: float = 0.25,
+              gamma: float = 0.5, a0_initial=None,
+              progress: Callable[[int], None] | None = None) -> NewmarkResult:
+    """Integrate ``n_steps`` steps of size ``dt`` (s) from displacement ``u0`` and velocity ``v0``.
+
+    Parameters
+    ----------
+    system : callable
+        ``system(k)`` returns ``(M, C, K, Q)`` at time ``k * dt``.
+    n_steps : int
+    dt : float
+        Time step, s.
+    u0, v0 : array_like
+        Initial state.
+    beta, gamma : float
+        Newmark parameters.
+    a0_initial : array_like, optional
+        Initial acceleration; by default the one consistent with the equation at t = 0.
+    progress : callable, optional
+        Called with the number of the step just completed.
+
+    Returns
+    -------
+    NewmarkResult
+    """
+    u = np.array(u0, dtype=float)
+    v = np.array(v0, dtype=float)
+    M, C, K, Q = system(0)
+    a = initial_acceleration(M, C, K, Q, u, v) if a0_initial is None else np.array(a0_initial, float)
+    c0, c1, c2 = 1 / (beta * dt**2), gamma / (beta * dt), 1 / (beta * dt)
+    c3, c4, c5 = 1 / (2 * beta) - 1, gamma / beta - 1, dt * (gamma / (2 * beta) - 1)
+
+    U = np.empty((n_steps + 1, u.size))
+    V, A = np.empty_like(U), np.empty_like(U)
+    U[0], V[0], A[0] = u, v, a
+    for k in range(1, n_steps + 1):
+        M, C, K, Q = system(k)
+        rhs = Q + M @ (c0 * u + c2 * v + c3 * a)
+        K_eff = K + c0 * M
+        if C is not None:
+            rhs = rhs + C @ (c1 * u + c4 * v + c5 * a)
+            K_eff = K_eff + c1 * C
+        u_new = solve(K_eff, rhs)
+        a_new = c0 * (u_new - u) - c2 * v - c3 * a
+        v = v + dt * ((1 - gamma) * a + gamma * a_new)
+        u, a = u_new, a_new
+        U[k], V[k], A[k] = u, v, a
+        if progress is not None:
+            progress(k)
+    return NewmarkResult(U, V, A)

@@ -1,0 +1,190 @@
+"""One KED case end to end: kinematics → instantaneous structures → Newmark → stress and modes.
+
+:func:`simulate` takes a validated :class:`~elastokin.config.Case` and returns a
+:class:`CaseResult` (plain arrays, kept apart from the model); :mod:`elastokin.dataset` turns it
+into a self-describing xarray dataset.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from . import kinematics, trajectory
+from .arrow import solve
+from .assembly import SystemAssembler, link_model, structure_history
+from .config import Case
+from .errors import ConfigError
+from .materials import beam_properties
+from .modal import natural_frequencies
+from .newmark import integrate
+from .stress import equivalent_stress
+
+
+@dataclass(frozen=True, eq=False)
+class CaseResult:
+    """Everything one case computes. Shapes: n_t instants, n_l limbs, n_s stations."""
+
+    time: np.ndarray                   # (n_t,) s
+    platform_position: np.ndarray      # (n_t, 3) nominal B, m
+    displacement_error: np.ndarray     # (n_t, 6) h_0 = (Δp m, Δθ rad)
+    velocity_error: np.ndarray         # (n_t, 6)
+    acceleration_error: np.ndarray     # (n_t, 6)
+    limb_length: np.ndarray            # (n_t, n_l) m
+    exposed_length: np.ndarray         # (n_t, n_l) m
+    condition_number: np.ndarray       # (n_t,)
+    actuator_force: np.ndarray         # (n_t, n_l) N, rigid platform inverse dynamics
+    constraint_force: np.ndarray       # (n_t, n_revolute) N, along the revolute axes
+    station_fraction: np.ndarray       # (n_s,)
+    equivalent_stress: np.ndarray      # (n_t, n_l, n_s) Pa
+    modal_time: np.ndarray             # (n_m,) s
+    natural_frequency: np.ndarray      # (n_m, n_modes) Hz
+    rayleigh: tuple[float, float]      # (a 1/s, b s): C = a M + b K
+    damping_frequencies: tuple[float, float]   # Hz, where the damping ratios hold
+    n_dof: int
+
+
+def nominal_motion(case: Case, time: np.ndarray) -> trajectory.PoseHistory:
+    """The platform's nominal poses at ``time`` (s) from the case's trajectory."""
+    spec, p = case.trajectory, case.trajectory.parameters
+    if spec.kind == "circle":
+        return trajectory.circle(time, p["center"], p["radius"], p["angular_rate"],
+                                 p["orientation"], p.get("phase", 0.0))
+    if spec.kind == "constant":
+        return trajectory.constant_pose(time, p["position"], p["orientation"])
+    if spec.kind == "quintic":
+        return trajectory.quintic(time, p.get("move_duration", spec.duration), p["start_position"],
+                                  p["end_position"], p["start_orientation"], p["end_orientation"])
+    raise ConfigError(f"trajectory.kind: expected circle, constant or quintic, got {spec.kind!r}")
+
+
+def limb_kinematics(case: Case, poses) -> kinematics.LimbKinematics:
+    """Inverse kinematics, refused outside the workspace (stroke, RPS plane, singularity)."""
+    mech = case.mechanism
+    kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
+    kinematics.check_workspace(
+        kin, min_length=mech.min_length, max_length=mech.max_length,
+        rps_limbs=mech.revolute_limbs, base_points=mech.base_points,
+        plane_tolerance=mech.plane_tolerance,
+        max_condition_number=mech.max_condition_number, limb_names=mech.limb_names)
+    return kin
+
+
+def build_assembler(case: Case, poses, kin) -> SystemAssembler:
+    """The system assembler of the case along the given motion."""
+    mech, disc = case.mechanism, case.discretization
+    props = beam_properties(mech.link_material, mech.section)
+    link = link_model(disc.element, disc.elements_per_link, props, disc.stations_per_element)
+    return SystemAssembler(link, structure_history(link, mech, poses, kin))
+
+
+def frequencies_at(assembler: SystemAssembler, instants, n_modes: int, time) -> np.ndarray:
+    """Lowest natural frequencies (len(instants), n_modes), Hz, at the given instant indices."""
+    out = np.empty((len(instants), n_modes))
+    for i, k in enumerate(instants):
+        M, K = assembler.matrices(k)
+        out[i] = natural_frequencies(K.to_dense(), M.to_dense(), n_modes,
+                                     where=f"t = {time[k]:.4g} s")
+    return out
+
+
+def rayleigh_coefficients(ratios, frequencies) -> tuple[float, float]:
+    """(a, b) of C = a M + b K giving damping ratios ζ_i at frequencies f_i (Hz):
+    ζ_i = a / (2 ω_i) + b ω_i / 2."""
+    w = 2 * np.pi * np.asarray(frequencies, float)
+    A = np.array([[1 / (2 * w[0]), w[0] / 2], [1 / (2 * w[1]), w[1] / 2]])
+    a, b = np.linalg.solve(A, np.asarray(ratios, float))
+    return float(a), float(b)
+
+
+def rigid_actuator_forces(case: Case, poses, kin) -> tuple[np.ndarray, np.ndarray]:
+    """Actuator forces (n_t, n_l) and revolute constraint forces (n_t, n_r), N, that move the
+    rigid platform along its nominal path (platform weight and inertia; link masses neglected)."""
+    mech = case.mechanism
+    axes = mech.revolute_limbs
+    W = kinematics.wrench_matrix(kin, list(axes), list(axes.values()))
+    pf = mech.platform
+    I_world = poses.rotation @ pf.inertia @ np.swapaxes(poses.rotation, -1, -2)
+    w, dw = poses.angular_velocity, poses.angular_acceleration
+    Iw = (I_world @ w[..., None])[..., 0]
+    required = np.concatenate([pf.mass * (poses.acceleration - mech.gravity),
+                               (I_world @ dw[..., None])[..., 0] + np.cross(w, Iw)], axis=-1)
+    forces = np.linalg.solve(np.swapaxes(W, -1, -2), required[..., None])[..., 0]
+    n_l = len(mech.limbs)
+    return forces[:, :n_l], forces[:, n_l:]
+
+
+def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseResult:
+    """Run one case: Newmark integration of the KED equations along the trajectory, stresses at
+    every step, natural frequencies at ``case.modal.n_instants`` instants.
+
+    Raises
+    ------
+    WorkspaceError
+        The trajectory leaves the workspace or comes near a singular pose.
+    SingularConfigurationError
+        A system matrix is singular or not positive definite.
+    """
+    integ, mech = case.integration, case.mechanism
+    n_steps = integ.n_steps(case.trajectory.duration)
+    time = integ.time_step * np.arange(n_steps + 1)
+    poses = nominal_motion(case, time)
+    kin = limb_kinematics(case, poses)
+    assembler = build_assembler(case, poses, kin)
+
+    n_modes = case.modal.n_modes
+    if n_modes > assembler.n_dof:
+        raise ConfigError(f"modal.n_modes: expected at most the model's {assembler.n_dof} DOF, "
+                          f"got {n_modes!r}")
+    instants = np.unique(np.round(np.linspace(0, n_steps, case.modal.n_instants)).astype(int))
+    freq = frequencies_at(assembler, instants, n_modes, time)
+
+    if case.damping.frequencies is None:
+        f_damp = tuple(frequencies_at(assembler, [0], 2, time)[0])
+    else:
+        f_damp = case.damping.frequencies
+    a, b = rayleigh_coefficients(case.damping.ratios, f_damp)
+    damped = a != 0 or b != 0
+
+    def system(k):
+        M, K = assembler.matrices(k)
+        return M, (a * M + b * K) if damped else None, K, assembler.load(k)
+
+    n = assembler.n_dof
+    if integ.initial_state == "static":
+        M0, K0 = assembler.matrices(0)
+        u0 = solve(K0, assembler.load(0))
+    else:
+        u0 = np.zeros(n)
+    history = integrate(system, n_steps, integ.time_step, u0, np.zeros(n), beta=integ.beta,
+                        gamma=integ.gamma, progress=progress)
+
+    steps = np.arange(n_steps + 1)
+    strains = assembler.strains(history.displacement, steps)
+    sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
+                              G=mech.link_material.shear_modulus, r=mech.section.radius,
+                              formula=case.stress_formula)
+    actuator, constraint = rigid_actuator_forces(case, poses, kin)
+    return CaseResult(
+        time=time,
+        platform_position=poses.position,
+        displacement_error=history.displacement[:, :6],
+        velocity_error=history.velocity[:, :6],
+        acceleration_error=history.acceleration[:, :6],
+        limb_length=kin.length,
+        exposed_length=kin.length - mech.cylinder_length,
+        condition_number=kinematics.condition_number(
+            kinematics.wrench_matrix(kin, list(mech.revolute_limbs),
+                                     list(mech.revolute_limbs.values()))),
+        actuator_force=actuator,
+        constraint_force=constraint,
+        station_fraction=assembler.link.station_fraction,
+        equivalent_stress=sigma,
+        modal_time=time[instants],
+        natural_frequency=freq,
+        rayleigh=(a, b),
+        damping_frequencies=tuple(float(f) for f in f_damp),
+        n_dof=n,
+    )

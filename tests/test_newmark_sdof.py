@@ -1,0 +1,124 @@
+"""Newmark-β against exact solutions of a single-DOF oscillator m ẍ + c ẋ + k x = F(t).
+
+Truth: the closed-form responses of the linear oscillator (e.g. Chopra, *Dynamics of
+Structures*, §2.1–2.2, §3.1, §4.3). Average acceleration (γ = 1/2, β = 1/4) is second-order
+accurate, so halving the step divides the error by about 4.
+"""
+
+import numpy as np
+import pytest
+
+from elastokin.arrow import ArrowMatrix
+from elastokin.newmark import integrate
+
+m, k = 2.0, 800.0                      # kg, N/m → ω = 20 rad/s
+w = np.sqrt(k / m)
+T_END = 1.0
+
+
+def sdof(c=0.0, force=lambda t: 0.0, dt=1e-3):
+    def system(step):
+        M, K = np.array([[m]]), np.array([[k]])
+        return M, (np.array([[c]]) if c else None), K, np.array([force(step * dt)])
+    return system
+
+
+def run(system, dt, x0, v0):
+    n = int(round(T_END / dt))
+    res = integrate(system, n, dt, [x0], [v0])
+    return dt * np.arange(n + 1), res.displacement[:, 0]
+
+
+def exact_free(t, x0, v0, zeta):
+    wd = w * np.sqrt(1 - zeta**2)
+    return np.exp(-zeta * w * t) * (x0 * np.cos(wd * t) + (v0 + zeta * w * x0) / wd * np.sin(wd * t))
+
+
+CASES = {
+    # name: (c, force, x0, v0, exact(t))
+    "undamped free": (0.0, lambda t: 0.0, 0.01, 0.3, lambda t: exact_free(t, 0.01, 0.3, 0.0)),
+    "damped free": (2 * 0.05 * m * w, lambda t: 0.0, 0.01, 0.3,
+                    lambda t: exact_free(t, 0.01, 0.3, 0.05)),
+    # step load F on a damped oscillator at rest: x = F/k [1 − e^{−ζωt}(cos ω_d t + ζω/ω_d sin ω_d t)]
+    "damped step load": (2 * 0.05 * m * w, lambda t: 10.0, 0.0, 0.0,
+                         lambda t: 10.0 / k * (1 - exact_free(t, 1.0, 0.0, 0.05))),
+    # harmonic load F0 sin Ωt on an undamped oscillator at rest:
+    # x = F0 / (k (1 − r²)) (sin Ωt − r sin ωt), r = Ω/ω
+    "undamped harmonic load": (0.0, lambda t: 5.0 * np.sin(7.0 * t), 0.0, 0.0,
+                               lambda t: 5.0 / (k * (1 - (7.0 / w) ** 2))
+                               * (np.sin(7.0 * t) - 7.0 / w * np.sin(w * t))),
+}
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_sdof_matches_exact_solution(name):
+    c, force, x0, v0, exact = CASES[name]
+    dt = 2.5e-4                                    # 1257 steps per period
+    t, x = run(sdof(c, force, dt), dt, x0, v0)
+    scale = np.abs(exact(t)).max()
+    # period error of average acceleration ≈ (ω dt)²/12 = 2e-6 per radian; over 20 rad of
+    # phase that is ≈ 5e-5 of the amplitude, so 2e-4 catches any first-order error
+    assert np.abs(x - exact(t)).max() < 2e-4 * scale
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_sdof_observed_order_is_two(name):
+    c, force, x0, v0, exact = CASES[name]
+    steps = np.array([4e-3, 2e-3, 1e-3, 5e-4])
+    errors = []
+    for dt in steps:
+        t, x = run(sdof(c, force, dt), dt, x0, v0)
+        errors.append(np.abs(x - exact(t)).max())
+    order = np.polyfit(np.log(steps), np.log(errors), 1)[0]
+    assert 1.9 < order < 2.1, (order, errors)
+
+
+def test_energy_is_conserved_for_undamped_unforced_system():
+    # average acceleration conserves ½ vᵀMv + ½ uᵀKu exactly for a constant linear system
+    rng = np.random.default_rng(1)
+    X = rng.normal(size=(5, 5))
+    M = X @ X.T + 5 * np.eye(5)
+    Y = rng.normal(size=(5, 5))
+    K = 100 * (Y @ Y.T + np.eye(5))
+    u0, v0 = rng.normal(size=5), rng.normal(size=5)
+    res = integrate(lambda s: (M, None, K, np.zeros(5)), 2000, 1e-2, u0, v0)
+    energy = 0.5 * np.einsum("ti,ij,tj->t", res.velocity, M, res.velocity) + \
+        0.5 * np.einsum("ti,ij,tj->t", res.displacement, K, res.displacement)
+    assert np.abs(energy / energy[0] - 1).max() < 1e-11
+
+
+def _random_arrow(rng, n_bodies=3, n=4, h=6):
+    X = rng.normal(size=(h + n_bodies * n,) * 2)
+    A = X @ X.T + (h + n_bodies * n) * np.eye(h + n_bodies * n)
+    for i in range(n_bodies):               # cut body-body coupling: an arrow matrix
+        for j in range(n_bodies):
+            if i != j:
+                A[h + i * n:h + (i + 1) * n, h + j * n:h + (j + 1) * n] = 0
+    head = A[:h, :h]
+    coupling = np.stack([A[h + i * n:h + (i + 1) * n, :h] for i in range(n_bodies)])
+    body = np.stack([A[h + i * n:h + (i + 1) * n, h + i * n:h + (i + 1) * n]
+                     for i in range(n_bodies)])
+    return A, ArrowMatrix(head, coupling, body)
+
+
+def test_arrow_matrix_agrees_with_dense_algebra():
+    rng = np.random.default_rng(2)
+    A, arrow = _random_arrow(rng)
+    x = rng.normal(size=A.shape[0])
+    np.testing.assert_allclose(arrow.to_dense(), A, rtol=0, atol=0)
+    np.testing.assert_allclose(arrow @ x, A @ x, rtol=1e-13, atol=1e-12)
+    np.testing.assert_allclose(arrow.solve(x), np.linalg.solve(A, x), rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose((2.0 * arrow + arrow).to_dense(), 3 * A, rtol=1e-15)
+
+
+def test_newmark_on_arrow_matrices_equals_dense():
+    rng = np.random.default_rng(3)
+    A, arrow_K = _random_arrow(rng)
+    _, arrow_M = _random_arrow(rng)
+    M = arrow_M.to_dense()
+    n = A.shape[0]
+    f = rng.normal(size=n)
+    dense = integrate(lambda s: (M, 0.01 * A, A, f), 50, 1e-2, np.zeros(n), np.zeros(n))
+    arrow = integrate(lambda s: (arrow_M, 0.01 * arrow_K, arrow_K, f), 50, 1e-2,
+                      np.zeros(n), np.zeros(n))
+    np.testing.assert_allclose(arrow.displacement, dense.displacement, rtol=1e-9, atol=1e-13)
