@@ -36,6 +36,8 @@ mechanism:
   min_length: 0.861         # shortest admissible limb length A_m-S_m, m
   max_length: 1.451         # longest admissible limb length, m
   max_condition_number: 100.0   # refuse poses whose 6x6 wrench matrix is worse conditioned
+  wrench_length_scale: 0.25     # m; the wrench matrix's moment columns are divided by it, so its
+                                # condition number weighs forces and moments alike (6.0-6.4 here)
   plane_tolerance: 1.0e-6   # largest admissible distance of S_1 from its revolute plane, m
 
 section:

@@ -51,7 +51,7 @@ BAD = {
     "revolute joint without axis": (["mechanism.limbs.0.revolute_axis=null"],
                                     "mechanism.limbs.0.revolute_axis: expected array, got None"),
     "limb index out of range": (["mechanism.limbs.7.base_point=[0, 0, 0]"],
-                                "--set mechanism.limbs.7.base_point: expected a list index"),
+                                "--set mechanism.limbs.7: expected a list index in 0..4, got '7'"),
     "malformed override": (["section.radius"], "--set: expected dotted.key=value"),
     "pose outside the stroke": (["trajectory.circle.center=[1.5, -0.15, 0.0]"],
                                 "outside the stroke"),

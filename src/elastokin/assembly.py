@@ -171,7 +171,7 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     # Nominal acceleration of the link's material points: linear in the distance s from A_m,
     # a(s) = L̈ e + 2 L̇ ė + s ë (DESIGN §2), so nodal values and one slope describe it exactly.
     s_nodes = l_o + exposed[..., None] * link.node_fraction          # (n_t, n_l, n_nodes)
-    a_nodes = kin.point_acceleration(s_nodes[..., None])
+    a_nodes = kin.point_acceleration(s_nodes)
     field = mechanism.gravity - a_nodes                                # (n_t, n_l, n_nodes, 3)
     RT = np.swapaxes(frames, -1, -2)[:, :, None]                       # (n_t, n_l, 1, 3, 3)
     field_local = (RT @ field[..., None])[..., 0]

@@ -89,7 +89,7 @@ def _modes(args) -> None:
         raise ElastokinError(f"--time: expected instants in [0, {case.trajectory.duration:g}] s, "
                              f"got {bad[0]:g}")
     poses = nominal_motion(case, times)
-    assembler = build_assembler(case, poses, limb_kinematics(case, poses))
+    assembler = build_assembler(case, poses, limb_kinematics(case, poses)[0])
     if not 1 <= n_modes <= assembler.n_dof:
         raise ElastokinError(f"--n-modes: expected 1…{assembler.n_dof}, got {n_modes}")
     freq = frequencies_at(assembler, range(len(times)), n_modes, times)

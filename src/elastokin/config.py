@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -92,6 +93,22 @@ class Case:
         return yaml.safe_dump(self.settings, sort_keys=False)
 
 
+class _Loader(yaml.SafeLoader):
+    """YAML loader that reads ``1e-4`` and ``72.0e9`` as numbers (YAML 1.2), not strings."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"""),
+    list("-+0123456789"),
+)
+
+
+def load_yaml(text: str):
+    """Parse YAML text with numbers in exponent notation read as floats."""
+    return yaml.load(text, Loader=_Loader)
+
+
 @lru_cache(maxsize=None)
 def case_schema() -> dict:
     """The JSON schema of a case configuration."""
@@ -150,7 +167,7 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     if not sep or not key.strip():
         raise ConfigError(f"--set: expected dotted.key=value, got {text!r}")
     try:
-        parsed = yaml.safe_load(value)
+        parsed = load_yaml(value)
     except yaml.YAMLError as exc:
         raise ConfigError(f"--set {key}: value {value!r} is not valid YAML ({exc.problem})") from None
     return key.strip().split("."), parsed
@@ -200,7 +217,7 @@ def read_settings(path: str | Path) -> dict:
     if not path.is_file():
         raise ConfigError(f"configuration file {str(path)!r} does not exist")
     try:
-        return yaml.safe_load(path.read_text())
+        return load_yaml(path.read_text())
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark else ""
@@ -288,6 +305,7 @@ def build_case(settings: dict) -> Case:
         min_length=float(mech["min_length"]),
         max_length=float(mech["max_length"]),
         max_condition_number=float(mech["max_condition_number"]),
+        wrench_length_scale=float(mech["wrench_length_scale"]),
         plane_tolerance=float(mech["plane_tolerance"]),
         section=Section(radius=float(settings["section"]["radius"])),
         link_material=_material(settings, "links"),

@@ -57,6 +57,7 @@ class Mechanism:
     min_length: float
     max_length: float
     max_condition_number: float
+    wrench_length_scale: float
     plane_tolerance: float
     section: Section
     link_material: Material

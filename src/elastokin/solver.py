@@ -60,16 +60,17 @@ def nominal_motion(case: Case, time: np.ndarray) -> trajectory.PoseHistory:
     raise ConfigError(f"trajectory.kind: expected circle, constant or quintic, got {spec.kind!r}")
 
 
-def limb_kinematics(case: Case, poses) -> kinematics.LimbKinematics:
-    """Inverse kinematics, refused outside the workspace (stroke, RPS plane, singularity)."""
+def limb_kinematics(case: Case, poses):
+    """Inverse kinematics and its workspace report (condition number history); refused outside
+    the workspace (stroke, RPS plane, singularity)."""
     mech = case.mechanism
     kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
-    kinematics.check_workspace(
+    report = kinematics.check_workspace(
         kin, min_length=mech.min_length, max_length=mech.max_length,
-        rps_limbs=mech.revolute_limbs, base_points=mech.base_points,
-        plane_tolerance=mech.plane_tolerance,
-        max_condition_number=mech.max_condition_number, limb_names=mech.limb_names)
-    return kin
+        rps_limbs=mech.revolute_limbs, plane_tolerance=mech.plane_tolerance,
+        max_condition_number=mech.max_condition_number, limb_names=mech.limb_names,
+        characteristic_length=mech.wrench_length_scale)
+    return kin, report
 
 
 def build_assembler(case: Case, poses, kin) -> SystemAssembler:
@@ -131,7 +132,7 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     n_steps = integ.n_steps(case.trajectory.duration)
     time = integ.time_step * np.arange(n_steps + 1)
     poses = nominal_motion(case, time)
-    kin = limb_kinematics(case, poses)
+    kin, workspace = limb_kinematics(case, poses)
     assembler = build_assembler(case, poses, kin)
 
     n_modes = case.modal.n_modes
@@ -175,9 +176,7 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
         acceleration_error=history.acceleration[:, :6],
         limb_length=kin.length,
         exposed_length=kin.length - mech.cylinder_length,
-        condition_number=kinematics.condition_number(
-            kinematics.wrench_matrix(kin, list(mech.revolute_limbs),
-                                     list(mech.revolute_limbs.values()))),
+        condition_number=workspace.condition_number,
         actuator_force=actuator,
         constraint_force=constraint,
         station_fraction=assembler.link.station_fraction,

@@ -28,7 +28,7 @@ properties:
     type: object
     additionalProperties: false
     required: [limbs, cylinder_length, link_length, min_length, max_length, max_condition_number,
-               plane_tolerance]
+               wrench_length_scale, plane_tolerance]
     properties:
       limbs:
         type: array
@@ -48,6 +48,7 @@ properties:
       min_length: {$ref: "#/$defs/positive"}
       max_length: {$ref: "#/$defs/positive"}
       max_condition_number: {type: number, minimum: 1}
+      wrench_length_scale: {$ref: "#/$defs/positive"}
       plane_tolerance: {$ref: "#/$defs/positive"}
   section:
     type: object

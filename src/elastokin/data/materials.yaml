@@ -10,19 +10,19 @@
 # rho = 8.96 g/cm^3), with G = 44 GPa as listed for C10100 copper.
 aluminium:
   density: 2700.0
-  youngs_modulus: 72.0e9
-  shear_modulus: 26.0e9
+  youngs_modulus: 72.0e+9
+  shear_modulus: 26.0e+9
   poisson_ratio: 0.32
   source: "source paper, Table 1"
 steel:
   density: 7850.0
-  youngs_modulus: 206.0e9
-  shear_modulus: 70.0e9
+  youngs_modulus: 206.0e+9
+  shear_modulus: 70.0e+9
   poisson_ratio: 0.28
   source: "source paper, Table 2 (printed G kept; E/2(1+nu) would be 80.5 GPa)"
 copper:
   density: 8960.0
-  youngs_modulus: 117.0e9
-  shear_modulus: 44.0e9
+  youngs_modulus: 117.0e+9
+  shear_modulus: 44.0e+9
   poisson_ratio: 0.34
   source: "handbook values for pure copper (ASM Handbook Vol. 2)"
