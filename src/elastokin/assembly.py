@@ -242,12 +242,23 @@ class SystemAssembler:
         K = self._arrow(self._K, s, T, np.zeros((6, 6)))
         return M, K
 
-    def load(self, k: int, mass_scale: np.ndarray | None = None) -> np.ndarray:
-        """Q_q at instant k: the links' consistent gravity and inertia loads (paper (6),
-        F_3 = −M_e δ̈_r) and the platform's weight and nominal inertia wrench."""
+    def link_matrices(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Full-link (M, K), each (n_l, N, N), local frames, at instant k (before constraints)."""
+        t, s = self.scales(k)
+        return (t[:, :, None] * self.link.M_hat * t[:, None, :],
+                s[:, :, None] * self.link.K_hat * s[:, None, :])
+
+    def link_loads(self, k: int, mass_scale: np.ndarray | None = None) -> np.ndarray:
+        """Full-link consistent loads (n_l, N) at instant k: gravity and the rigid-body inertia
+        load of paper (6), F_3 = −M_e δ̈_r, in the local frames."""
         t = self.scales(k)[0] if mass_scale is None else mass_scale
-        g = self.structure.link_load_field[k]
-        F = t * np.einsum("ij,kj->ki", self.link.M_hat, t * g)
+        return t * np.einsum("ij,kj->ki", self.link.M_hat, t * self.structure.link_load_field[k])
+
+    def load(self, k: int, mass_scale: np.ndarray | None = None) -> np.ndarray:
+        """Q_q at instant k: the links' consistent loads (:meth:`link_loads`), the loads at the
+        spherical joints carried to the platform, and the platform's weight and nominal
+        inertia wrench."""
+        F = self.link_loads(k, mass_scale)
         T = self.structure.transfer[k]
         Q0 = self.structure.platform_load[k] + np.einsum("kai,ka->i", T, F[:, self.link.tip])
         return np.concatenate([Q0, F[:, self.link.free].ravel()])

@@ -1,0 +1,156 @@
+"""The assembled robot: statics, frequencies and how they respond to physical changes.
+
+Truths used: Newton's laws for the rigid platform and for the whole structure (the five links'
+forces on the platform balance its weight; the clamp reactions balance platform and link weights),
+and the monotonicity of generalized eigenvalues (adding stiffness cannot lower a natural
+frequency, adding mass cannot raise one: Courant–Fischer, e.g. Géradin & Rixen §2.7).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import elastokin
+from elastokin import solver
+from elastokin.dataset import read_dataset, to_dataset, write_dataset
+from elastokin.modal import natural_frequencies
+
+REFERENCE = Path(__file__).parents[1] / "config" / "reference.yaml"
+HOME = ["trajectory.kind=constant", "trajectory.constant.position=[0.95, -0.15, 0.0]",
+        "trajectory.constant.orientation=[0.0, 0.0, 1.5707963267948966]"]
+
+
+def assembler_at_pose(overrides=(), position=(0.95, -0.15, 0.0)):
+    case = elastokin.load_case(REFERENCE, [*HOME, f"trajectory.constant.position={list(position)}",
+                                           *overrides])
+    t = np.array([0.0])
+    poses = solver.nominal_motion(case, t)
+    kin, _ = solver.limb_kinematics(case, poses)
+    return case, kin, solver.build_assembler(case, poses, kin)
+
+
+def link_end_forces(asm, q):
+    """Forces (fixed frame) that the structure applies on each link at its cylinder exit and at
+    its spherical joint, from each link's own stiffness, deformation and load."""
+    M_full, K_full = asm.link_matrices(0)
+    zeta = asm.link_dofs(q[None], np.array([0]))[0]
+    residual = np.einsum("kij,kj->ki", K_full, zeta) - asm.link_loads(0)   # = constraint forces
+    lay = elastokin.elements.layout(asm.link.kind)
+    frames = asm.structure.frames[0]
+    clamp = np.einsum("kab,kb->ka", frames, residual[:, lay.displacement_dofs])
+    tip = np.einsum("kab,kb->ka", frames, residual[:, asm.link.tip])
+    return clamp, tip
+
+
+@pytest.mark.parametrize("element", ["hermite5", "hermite3"])
+@pytest.mark.parametrize("position", [(0.95, -0.15, 0.0), (0.92, -0.12, 0.0)])
+def test_link_forces_balance_the_platform_weight(element, position):
+    case, kin, asm = assembler_at_pose([f"discretization.element={element}"], position)
+    M, K = asm.matrices(0)
+    q = K.solve(asm.load(0))
+    clamp, tip = link_end_forces(asm, q)
+    m, g = case.mechanism.platform.mass, case.mechanism.gravity
+    on_platform = -tip                               # action and reaction at each spherical joint
+    weight = m * np.linalg.norm(g)
+    # Newton for the platform: Σ f_m + m g = 0 and, about its centre of mass B, Σ r_m × f_m = 0
+    np.testing.assert_allclose(on_platform.sum(axis=0) + m * g, 0, atol=1e-9 * weight)
+    moments = np.cross(kin.arm[0], on_platform).sum(axis=0)
+    np.testing.assert_allclose(moments, 0, atol=1e-9 * weight * 0.3)
+    # Newton for the whole structure: clamp reactions carry platform and exposed-link weights
+    rhoA = case.mechanism.link_material.density * case.mechanism.section.area
+    links = rhoA * (kin.length[0] - case.mechanism.cylinder_length).sum()
+    np.testing.assert_allclose(clamp.sum(axis=0) + (m + links) * g, 0, atol=1e-9 * weight)
+    # the platform sags under its weight (gravity is −Z): a few tens of µm for r = 20 mm
+    assert -60e-6 < q[2] < -10e-6
+
+
+def test_natural_frequencies_are_positive_and_pose_dependent():
+    freqs = []
+    for position in [(0.95, -0.15, 0.0), (0.89, -0.15, 0.0)]:
+        _, _, asm = assembler_at_pose(position=position)
+        M, K = asm.matrices(0)
+        f = natural_frequencies(K.to_dense(), M.to_dense(), 10)
+        assert np.all(f > 0) and np.all(np.diff(f) >= 0)
+        freqs.append(f)
+    assert abs(freqs[0][0] / freqs[1][0] - 1) > 0.01
+
+
+def _stiffness_scaled(asm, limb, factor):
+    """The assembler with limb ``limb``'s stiffness multiplied by ``factor``."""
+    original = asm.scales
+
+    def scales(k):
+        t, s = original(k)
+        s = s.copy()
+        s[limb] *= np.sqrt(factor)
+        return t, s
+
+    asm.scales = scales
+    return asm
+
+
+@pytest.mark.parametrize("limb", [0, 2])
+def test_stiffer_or_softer_link_moves_frequencies_the_physical_way(limb):
+    _, _, asm = assembler_at_pose()
+    M, K = asm.matrices(0)
+    base = natural_frequencies(K.to_dense(), M.to_dense(), 10)
+    for factor, sign in [(100.0, +1), (0.01, -1)]:
+        _, _, asm = assembler_at_pose()
+        M, K = _stiffness_scaled(asm, limb, factor).matrices(0)
+        f = natural_frequencies(K.to_dense(), M.to_dense(), 10)
+        # more stiffness never lowers a natural frequency, less never raises one
+        assert np.all(sign * (f - base) >= -1e-9 * base)
+        assert sign * (f[0] - base[0]) > 0.01 * base[0]
+
+
+def test_heavier_platform_lowers_every_frequency():
+    _, _, light = assembler_at_pose()
+    _, _, heavy = assembler_at_pose(["platform.mass=72.56"])
+    f_light = natural_frequencies(*[A.to_dense() for A in light.matrices(0)[::-1]], 10)
+    f_heavy = natural_frequencies(*[A.to_dense() for A in heavy.matrices(0)[::-1]], 10)
+    assert np.all(f_heavy <= f_light * (1 + 1e-12))
+    assert f_heavy[0] < 0.9 * f_light[0]
+
+
+def test_rigid_actuator_forces_hold_the_platform():
+    # at a constant pose the actuator and constraint forces balance the platform weight alone
+    case, kin, asm = assembler_at_pose()
+    poses = solver.nominal_motion(case, np.array([0.0]))
+    f, lam = solver.rigid_actuator_forces(case, poses, kin)
+    e, arm = kin.direction[0], kin.arm[0]
+    axis = case.mechanism.revolute_limbs[0]
+    force = (f[0, :, None] * e).sum(0) + lam[0, 0] * axis
+    moment = np.cross(arm, f[0, :, None] * e).sum(0) + lam[0, 0] * np.cross(arm[0], axis)
+    m = case.mechanism.platform.mass
+    np.testing.assert_allclose(force + m * case.mechanism.gravity, 0, atol=1e-9 * m * 9.81)
+    np.testing.assert_allclose(moment, 0, atol=1e-9 * m * 9.81)
+
+
+@pytest.fixture(scope="module")
+def short_case():
+    case = elastokin.load_case(REFERENCE, ["trajectory.duration=0.05", "integration.time_step=1e-3",
+                                           "modal.n_instants=3"])
+    return case, solver.simulate(case)
+
+
+def test_static_start_has_no_initial_transient(short_case):
+    # the quasi-static start is in equilibrium: acceleration error starts at zero
+    case, result = short_case
+    assert np.abs(result.acceleration_error[0]).max() < 1e-9
+    assert result.displacement_error[0, 2] < -10e-6
+
+
+def test_netcdf_round_trip_is_identical(short_case, tmp_path):
+    case, result = short_case
+    ds = to_dataset(case, result)
+    path = write_dataset(ds, tmp_path / "case.nc")
+    xr.testing.assert_identical(read_dataset(path), ds)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.nc"]
+    for name, var in {**ds.data_vars, **ds.coords}.items():
+        assert "long_name" in var.attrs, name
+        if var.dtype.kind == "f":
+            assert "units" in var.attrs, name
+    assert elastokin.build_case(elastokin.config.load_yaml(ds.attrs["configuration"])).name \
+        == case.name
