@@ -122,3 +122,17 @@ def test_newmark_on_arrow_matrices_equals_dense():
     arrow = integrate(lambda s: (arrow_M, 0.01 * arrow_K, arrow_K, f), 50, 1e-2,
                       np.zeros(n), np.zeros(n))
     np.testing.assert_allclose(arrow.displacement, dense.displacement, rtol=1e-9, atol=1e-13)
+
+
+def test_rayleigh_damping_equals_explicit_damping_matrix():
+    from elastokin.newmark import Rayleigh
+
+    rng = np.random.default_rng(4)
+    X = rng.normal(size=(4, 4))
+    M, K = X @ X.T + 4 * np.eye(4), 50 * np.eye(4) + X.T @ X
+    f = rng.normal(size=4)
+    a, b = 0.3, 2e-3
+    explicit = integrate(lambda s: (M, a * M + b * K, K, f), 200, 1e-2, np.zeros(4), np.ones(4))
+    folded = integrate(lambda s: (M, Rayleigh(a, b), K, f), 200, 1e-2, np.zeros(4), np.ones(4))
+    np.testing.assert_allclose(folded.displacement, explicit.displacement, rtol=1e-10, atol=1e-11)
+    np.testing.assert_allclose(folded.acceleration, explicit.acceleration, rtol=1e-9, atol=1e-9)

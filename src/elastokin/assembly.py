@@ -211,6 +211,10 @@ class SystemAssembler:
         f, c = link.free, link.tip
         self._M = (link.M_hat[np.ix_(f, f)], link.M_hat[np.ix_(f, c)], link.M_hat[np.ix_(c, c)])
         self._K = (link.K_hat[np.ix_(f, f)], link.K_hat[np.ix_(f, c)], link.K_hat[np.ix_(c, c)])
+        # the scale vectors of every instant at once (they depend on the element length only)
+        t, s = elements.scale_factors(link.kind, link.props, structure.element_length)
+        dpn = link.dofs_per_node
+        self._t, self._s = link.tiled(t[..., :dpn]), link.tiled(s[..., :dpn])
 
     @property
     def n_dof(self) -> int:
@@ -219,10 +223,7 @@ class SystemAssembler:
 
     def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""
-        Le = self.structure.element_length[k]
-        t, s = elements.scale_factors(self.link.kind, self.link.props, Le)
-        dpn = self.link.dofs_per_node
-        return self.link.tiled(t[..., :dpn]), self.link.tiled(s[..., :dpn])
+        return self._t[k], self._s[k]
 
     def _arrow(self, blocks, scale, T, head) -> ArrowMatrix:
         ff, fc, cc = blocks

@@ -28,8 +28,17 @@ import numpy as np
 
 from .arrow import solve
 
-#: ``system(k) -> (M, C, K, Q)`` at step k (time k·dt); C may be None (no damping).
+#: ``system(k) -> (M, C, K, Q)`` at step k (time k·dt); C may be None (no damping) or
+#: :class:`Rayleigh` (C = a M + b K, never formed).
 SystemAtStep = Callable[[int], tuple]
+
+
+@dataclass(frozen=True)
+class Rayleigh:
+    """Rayleigh damping C = a M + b K: ``a`` in 1/s, ``b`` in s."""
+
+    a: float
+    b: float
 
 
 @dataclass(frozen=True)
@@ -44,7 +53,9 @@ class NewmarkResult:
 def initial_acceleration(M, C, K, Q, u0, v0) -> np.ndarray:
     """ü_0 = M⁻¹ (Q − C u̇_0 − K u_0), the acceleration consistent with the initial state."""
     r = Q - K @ u0
-    if C is not None:
+    if isinstance(C, Rayleigh):
+        r = r - C.a * (M @ v0) - C.b * (K @ v0)
+    elif C is not None:
         r = r - C @ v0
     return solve(M, r)
 
@@ -86,11 +97,17 @@ def integrate(system: SystemAtStep, n_steps: int, dt: float, u0, v0, *, beta: fl
     U[0], V[0], A[0] = u, v, a
     for k in range(1, n_steps + 1):
         M, C, K, Q = system(k)
-        rhs = Q + M @ (c0 * u + c2 * v + c3 * a)
-        K_eff = K + c0 * M
-        if C is not None:
-            rhs = rhs + C @ (c1 * u + c4 * v + c5 * a)
-            K_eff = K_eff + c1 * C
+        if isinstance(C, Rayleigh):
+            # C = a M + b K folded into the two matrices: two products and one combination
+            w = c1 * u + c4 * v + c5 * a
+            rhs = Q + M @ (c0 * u + c2 * v + c3 * a + C.a * w) + K @ (C.b * w)
+            K_eff = (1 + c1 * C.b) * K + (c0 + c1 * C.a) * M
+        else:
+            rhs = Q + M @ (c0 * u + c2 * v + c3 * a)
+            K_eff = K + c0 * M
+            if C is not None:
+                rhs = rhs + C @ (c1 * u + c4 * v + c5 * a)
+                K_eff = K_eff + c1 * C
         u_new = solve(K_eff, rhs)
         a_new = c0 * (u_new - u) - c2 * v - c3 * a
         v = v + dt * ((1 - gamma) * a + gamma * a_new)

@@ -19,7 +19,7 @@ from .config import Case
 from .errors import ConfigError
 from .materials import beam_properties
 from .modal import natural_frequencies
-from .newmark import integrate
+from .newmark import Rayleigh, integrate
 from .stress import equivalent_stress
 
 
@@ -147,11 +147,11 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     else:
         f_damp = case.damping.frequencies
     a, b = rayleigh_coefficients(case.damping.ratios, f_damp)
-    damped = a != 0 or b != 0
+    damping = Rayleigh(a, b) if (a != 0 or b != 0) else None
 
     def system(k):
         M, K = assembler.matrices(k)
-        return M, (a * M + b * K) if damped else None, K, assembler.load(k)
+        return M, damping, K, assembler.load(k)
 
     n = assembler.n_dof
     if integ.initial_state == "static":
