@@ -117,6 +117,23 @@ def rigid_actuator_forces(case: Case, poses, kin) -> tuple[np.ndarray, np.ndarra
     return forces[:, :n_l], forces[:, n_l:]
 
 
+def quasi_static_start(assembler: SystemAssembler, dt: float, n_steps: int):
+    """The quasi-static state at t = 0: u_s = K⁻¹ Q and its first two rates.
+
+    The rates come from u_s at the first three instants (one-sided second-order differences).
+    Starting from the acceleration of the equation itself, M⁻¹(Q − C u̇ − K u), would put the
+    damping force of the stiff, unresolved modes into ü_0, and average-acceleration Newmark,
+    which does not dissipate, would carry that as an oscillation at the Nyquist frequency.
+    """
+    k = np.arange(min(3, n_steps + 1))
+    u = np.array([solve(assembler.matrices(i)[1], assembler.load(i)) for i in k])
+    if len(k) < 3:
+        return u[0], np.zeros_like(u[0]), np.zeros_like(u[0])
+    v0 = (-3 * u[0] + 4 * u[1] - u[2]) / (2 * dt)
+    a0 = (u[0] - 2 * u[1] + u[2]) / dt**2
+    return u[0], v0, a0
+
+
 def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseResult:
     """Run one case: Newmark integration of the KED equations along the trajectory, stresses at
     every step, natural frequencies at ``case.modal.n_instants`` instants.
@@ -155,12 +172,11 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
 
     n = assembler.n_dof
     if integ.initial_state == "static":
-        M0, K0 = assembler.matrices(0)
-        u0 = solve(K0, assembler.load(0))
+        u0, v0, a0 = quasi_static_start(assembler, integ.time_step, n_steps)
     else:
-        u0 = np.zeros(n)
-    history = integrate(system, n_steps, integ.time_step, u0, np.zeros(n), beta=integ.beta,
-                        gamma=integ.gamma, progress=progress)
+        u0, v0, a0 = np.zeros(n), np.zeros(n), None
+    history = integrate(system, n_steps, integ.time_step, u0, v0, a0_initial=a0,
+                        beta=integ.beta, gamma=integ.gamma, progress=progress)
 
     steps = np.arange(n_steps + 1)
     strains = assembler.strains(history.displacement, steps)
