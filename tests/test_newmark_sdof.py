@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from elastokin.arrow import ArrowMatrix
-from elastokin.newmark import integrate
+from elastokin.newmark import energy_balance, integrate
 
 m, k = 2.0, 800.0                      # kg, N/m → ω = 20 rad/s
 w = np.sqrt(k / m)
@@ -136,3 +136,33 @@ def test_rayleigh_damping_equals_explicit_damping_matrix():
     folded = integrate(lambda s: (M, Rayleigh(a, b), K, f), 200, 1e-2, np.zeros(4), np.ones(4))
     np.testing.assert_allclose(folded.displacement, explicit.displacement, rtol=1e-10, atol=1e-11)
     np.testing.assert_allclose(folded.acceleration, explicit.acceleration, rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_energy_balance_closes_for_constant_systems(name):
+    # average acceleration satisfies the discrete energy balance exactly for constant M, C, K
+    # (Hughes, The Finite Element Method, §9.3), with trapezoidal work of Q and of C u̇
+    c, force, x0, v0, _ = CASES[name]
+    res = integrate(sdof(c, force, 1e-3), 1000, 1e-3, [x0], [v0])
+    Q = np.array([[force(i * 1e-3)] for i in range(1001)])
+    b = energy_balance(res, Q, lambda X: m * X, lambda X: k * X, lambda X: c * X)
+    scale = np.abs(np.concatenate([b.kinetic + b.strain, b.external_work, b.dissipated])).max()
+    assert np.abs(b.residual).max() < 1e-12 * scale
+    assert np.abs(b.parametric_work).max() < 1e-14 * scale
+    assert b.dissipated[-1] >= 0 and (c == 0) == (b.dissipated[-1] == 0)
+    # ü_{n+1} = a_0 (u_{n+1} − u_n) − … amplifies round-off by about 1/(ω dt)² = 2500
+    assert b.equation_residual.max() < 1e-9
+
+
+def test_parametric_work_of_a_stiffening_spring():
+    # a spring stiffened while its mass is held still gains ½ ΔK u² of strain energy, all of it
+    # parametric work; the balance still closes to second order in the step
+    k_of_t = lambda t: k * (1 + t)                        # noqa: E731
+    system = lambda s: (np.array([[m]]), None, np.array([[k_of_t(s * 1e-4)]]), np.zeros(1))  # noqa
+    res = integrate(system, 10000, 1e-4, [0.01], [0.0])
+    stiffness = k_of_t(1e-4 * np.arange(10001))[:, None]
+    b = energy_balance(res, np.zeros((10001, 1)), lambda X: m * X, lambda X: stiffness * X)
+    energy = b.kinetic + b.strain
+    assert energy[-1] > 1.2 * energy[0]                   # stiffening pumps energy in
+    assert np.abs(b.residual).max() < 1e-4 * energy.max()
+    assert b.parametric_work[-1] > 0.2 * energy[0]

@@ -135,11 +135,34 @@ def short_case():
     return case, solver.simulate(case)
 
 
-def test_static_start_has_no_initial_transient(short_case):
-    # the quasi-static start is in equilibrium: acceleration error starts at zero
-    case, result = short_case
-    assert np.abs(result.acceleration_error[0]).max() < 1e-9
-    assert result.displacement_error[0, 2] < -10e-6
+def test_static_start_at_a_constant_pose_stays_in_equilibrium():
+    # a structure at rest in static equilibrium under constant loads does not move
+    case = elastokin.load_case(REFERENCE, [*HOME, "trajectory.duration=0.05",
+                                           "integration.time_step=1e-3", "modal.n_instants=2"])
+    result = solver.simulate(case)
+    sag = result.displacement_error[0]
+    assert sag[2] < -10e-6
+    np.testing.assert_allclose(result.displacement_error, np.broadcast_to(sag, (51, 6)),
+                               rtol=0, atol=1e-12 * abs(sag[2]))
+    assert np.abs(result.velocity_error).max() < 1e-12
+    assert np.abs(result.acceleration_error).max() < 1e-9
+
+
+def test_rest_start_oscillates_about_the_static_sag():
+    # released from the undeformed state, the platform drops and rings at its first mode about
+    # the static sag (a step load's response peaks near twice the static deflection)
+    case = elastokin.load_case(REFERENCE, [*HOME, "trajectory.duration=0.05",
+                                           "integration.time_step=1e-4", "modal.n_instants=2",
+                                           "integration.initial_state=rest",
+                                           "damping.ratios=[0.0, 0.0]"])
+    result = solver.simulate(case)
+    static = elastokin.load_case(REFERENCE, [*HOME, "trajectory.duration=0.05",
+                                             "integration.time_step=1e-3", "modal.n_instants=2"])
+    sag = solver.simulate(static).displacement_error[0, 2]
+    z = result.displacement_error[:, 2]
+    assert z[0] == 0
+    assert 1.8 < z.min() / sag < 2.05
+    assert abs(z.mean() / sag - 1) < 0.1
 
 
 def test_netcdf_round_trip_is_identical(short_case, tmp_path):
@@ -154,3 +177,24 @@ def test_netcdf_round_trip_is_identical(short_case, tmp_path):
             assert "units" in var.attrs, name
     assert elastokin.build_case(elastokin.config.load_yaml(ds.attrs["configuration"])).name \
         == case.name
+
+
+def test_energy_balance_of_the_moving_robot_closes_at_second_order():
+    # Along the circle the structure changes under the state (parametric work) and is loaded by
+    # gravity and the nominal inertia; the discrete balance E − E_0 = W_ext − W_diss + W_par
+    # must close to O(dt²) (the trapezoidal rule of Newmark), and the equations of motion must
+    # hold to round-off at every step after the quasi-static start.
+    residual = []
+    for dt in (1e-3, 5e-4):
+        case = elastokin.load_case(REFERENCE, ["trajectory.duration=0.2",
+                                               f"integration.time_step={dt}", "modal.n_instants=2"])
+        ds = to_dataset(case, solver.simulate(case))
+        residual.append(ds.attrs["relative_energy_residual"])
+        assert float(ds.equation_residual[1:].max()) < 1e-10
+        assert float(ds.dissipated_energy[-1]) > 0
+        assert abs(float(ds.parametric_work[-1])) > 1e-3 * float(ds.strain_energy.max())
+    # measured 1.1e-8 at dt = 1 ms over 0.2 s; an O(dt) term (as with a one-sided parametric
+    # work) gave 5e-6, so 1e-6 separates them
+    assert residual[0] < 1e-6
+    order = np.log2(residual[0] / residual[1])
+    assert 1.7 < order < 2.6, (order, residual)   # measured 2.3

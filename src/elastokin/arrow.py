@@ -54,10 +54,11 @@ class ArrowMatrix:
         return x[:h], x[h:].reshape(self.body.shape[0], self.body.shape[1], *x.shape[1:])
 
     def __matmul__(self, x: np.ndarray) -> np.ndarray:
+        """The product with a flat vector (n,) or with several as columns (n, m)."""
         x0, xb = self.split(x)
-        y0 = self.head @ x0 + np.einsum("kni,kn->i", self.coupling, xb)
-        yb = self.coupling @ x0 + np.einsum("kij,kj->ki", self.body, xb)
-        return np.concatenate([y0, yb.ravel()])
+        y0 = self.head @ x0 + np.einsum("kni,kn...->i...", self.coupling, xb)
+        yb = self.coupling @ x0 + np.einsum("kij,kj...->ki...", self.body, xb)
+        return np.concatenate([y0, yb.reshape(-1, *x.shape[1:])])
 
     def __add__(self, other: "ArrowMatrix") -> "ArrowMatrix":
         return ArrowMatrix(self.head + other.head, self.coupling + other.coupling,

@@ -264,12 +264,28 @@ class SystemAssembler:
         Q0 = self.structure.platform_load[k] + np.einsum("kai,ka->i", T, F[:, self.link.tip])
         return np.concatenate([Q0, F[:, self.link.free].ravel()])
 
+    def product(self, which: str, q: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """M_q or K_q (``which`` = "M" or "K") at instants k applied to system vectors q:
+        rows (len(k), n_dof), batched over the instants without forming the matrices.
+
+        The system matrices are the link matrices transferred to the system coordinates,
+        A = Gᵀ A_link G with ζ = G q (:meth:`link_dofs`), plus the platform's own mass.
+        """
+        scale = (self._t if which == "M" else self._s)[k]
+        hat = self.link.M_hat if which == "M" else self.link.K_hat
+        zeta = self.link_dofs(q, k)
+        y = scale * ((scale * zeta) @ hat.T)
+        head = np.einsum("tkaj,tka->tj", self.structure.transfer[k], y[:, :, self.link.tip])
+        if which == "M":
+            head = head + np.einsum("tij,tj->ti", self.structure.platform_mass[k], q[:, :6])
+        return np.concatenate([head, y[:, :, self.link.free].reshape(len(k), -1)], axis=1)
+
     def link_dofs(self, q: np.ndarray, k: np.ndarray) -> np.ndarray:
         """Full link vectors ζ (len(k), n_l, N) from system vectors q (len(k), n_dof) at instants k."""
         n_l = self.structure.element_length.shape[1]
         zeta = np.zeros((len(k), n_l, self.link.n_dof))
         zeta[:, :, self.link.free] = q[:, 6:].reshape(len(k), n_l, -1)
-        zeta[:, :, self.link.tip] = np.einsum("tkaj,tj->tka", self.structure.transfer[k], q[:, :6])
+        zeta[:, :, self.link.tip] = (self.structure.transfer[k] @ q[:, None, :6, None])[..., 0]
         return zeta
 
     def strains(self, q: np.ndarray, k: np.ndarray) -> dict[str, np.ndarray]:

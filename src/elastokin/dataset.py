@@ -78,6 +78,25 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
         natural_frequency=_var(("modal_time", "mode"), result.natural_frequency, "Hz",
                                "natural frequency of the instantaneous structure"),
     )
+    bal = result.balance
+    data_vars.update(
+        kinetic_energy=_var(("time",), bal.kinetic, "J", "elastic kinetic energy 1/2 v'Mv"),
+        strain_energy=_var(("time",), bal.strain, "J", "strain energy 1/2 u'Ku"),
+        external_work=_var(("time",), bal.external_work, "J",
+                           "cumulative work of the generalized loads Q"),
+        dissipated_energy=_var(("time",), bal.dissipated, "J",
+                               "cumulative energy dissipated by the Rayleigh damping"),
+        parametric_work=_var(("time",), bal.parametric_work, "J",
+                             "cumulative work of the change of M and K along the path"),
+        energy_residual=_var(("time",), bal.residual, "J",
+                             "energy balance residual: change of energy minus the works",
+                             description="E(t) - E(0) - (W_ext - W_diss + W_par)"),
+        equation_residual=_var(("time",), bal.equation_residual, "1",
+                               "relative residual of the equations of motion",
+                               description="|M a + C v + K u - Q| over the largest term norm"),
+    )
+    energy_scale = np.abs(np.concatenate([bal.kinetic + bal.strain, bal.external_work,
+                                          bal.dissipated, bal.parametric_work])).max()
     coords = {
         "time": ("time", result.time, {"units": "s", "long_name": "time"}),
         "component": ("component", list(COMPONENTS),
@@ -115,6 +134,8 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
         "platform_material": mech.platform.material.name,
         "platform_mass_kg": mech.platform.mass,
         "link_radius_m": mech.section.radius,
+        "relative_energy_residual": float(np.abs(bal.residual).max() / energy_scale),
+        "max_equation_residual": float(bal.equation_residual.max()),
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)

@@ -42,6 +42,26 @@ class Rayleigh:
 
 
 @dataclass(frozen=True)
+class EnergyBalance:
+    """Energy bookkeeping of an integration, each of shape (n_steps + 1,), J.
+
+    ``kinetic`` ½ u̇ᵀMu̇ and ``strain`` ½ uᵀKu at each step; cumulative ``external_work`` of Q,
+    ``dissipated`` by C and ``parametric_work`` done by the change of M and K between steps (the
+    instantaneous structure changes under a frozen state). ``residual`` = ΔE − (W_ext − W_diss +
+    W_par) is zero for exact integration and zero to round-off for average acceleration on a
+    constant system; ``equation_residual`` is ‖M ü + C u̇ + K u − Q‖ over the largest of the four terms' norms.
+    """
+
+    kinetic: np.ndarray
+    strain: np.ndarray
+    external_work: np.ndarray
+    dissipated: np.ndarray
+    parametric_work: np.ndarray
+    residual: np.ndarray
+    equation_residual: np.ndarray
+
+
+@dataclass(frozen=True)
 class NewmarkResult:
     """Histories of shape (n_steps + 1, n_dof): displacement, velocity, acceleration."""
 
@@ -116,3 +136,56 @@ def integrate(system: SystemAtStep, n_steps: int, dt: float, u0, v0, *, beta: fl
         if progress is not None:
             progress(k)
     return NewmarkResult(U, V, A)
+
+
+def energy_balance(result: NewmarkResult, load: np.ndarray, mass_product: Callable,
+                   stiffness_product: Callable, damping=None) -> EnergyBalance:
+    """The energy balance of an integrated history, vectorised over the steps.
+
+    Parameters
+    ----------
+    result : NewmarkResult
+    load : ndarray (n_steps + 1, n_dof)
+        Q at every step.
+    mass_product, stiffness_product : callable
+        ``f(X)`` → the rows ``M_k X[k]`` (resp. ``K_k X[k]``) for X of shape (n_steps + 1, n_dof).
+    damping : None, Rayleigh or callable
+        C = 0, C = a M + b K, or ``f(X)`` → ``C_k X[k]``.
+
+    Notes
+    -----
+    Works are trapezoidal sums over the steps, ΔW = Δuᵀ (F_k + F_{k+1}) / 2; the parametric work
+    of a step is the change of ½ u̇ᵀMu̇ + ½ uᵀKu when the matrices change under a frozen state,
+    averaged over the states at both ends of the step (second order in the step).
+    """
+    U, V, A = result.displacement, result.velocity, result.acceleration
+    n = len(U)
+    previous = np.concatenate([[0], np.arange(n - 1)])
+    following = np.concatenate([np.arange(1, n), [n - 1]])
+    MV, MA, MVp, MVn = (mass_product(X) for X in (V, A, V[previous], V[following]))
+    KU, KUp, KUn = (stiffness_product(X) for X in (U, U[previous], U[following]))
+    if isinstance(damping, Rayleigh):
+        CV = damping.a * MV + damping.b * stiffness_product(V)
+    elif damping is None:
+        CV = np.zeros_like(V)
+    else:
+        CV = damping(V)
+    dot = lambda X, Y: np.einsum("ti,ti->t", X, Y)            # noqa: E731
+    kinetic, strain = 0.5 * dot(V, MV), 0.5 * dot(U, KU)
+    dU = np.diff(U, axis=0)
+    trapezoid = lambda F: np.concatenate([[0.0], np.cumsum(dot(dU, (F[1:] + F[:-1]) / 2))])  # noqa
+    external, dissipated = trapezoid(load), trapezoid(CV)
+    energy = kinetic + strain
+    # step k-1 → k, midpoint in the state: the old state seen by the new matrices and the new
+    # state seen by the old ones (the rows of MVn, KUn hold M_j V[j+1], K_j U[j+1])
+    old_state_new_matrices = 0.5 * dot(V[previous], MVp) + 0.5 * dot(U[previous], KUp)
+    new_state_old_matrices = 0.5 * dot(V, MVn[previous]) + 0.5 * dot(U, KUn[previous])
+    step_work = 0.5 * ((old_state_new_matrices - energy[previous])
+                       + (energy - new_state_old_matrices))
+    step_work[0] = 0.0
+    parametric = np.cumsum(step_work)
+    residual = energy - energy[0] - (external - dissipated + parametric)
+    r = MA + CV + KU - load
+    terms = np.max([np.linalg.norm(X, axis=1) for X in (MA, CV, KU, load)], axis=0)
+    equation = np.linalg.norm(r, axis=1) / np.maximum(terms, np.finfo(float).tiny)
+    return EnergyBalance(kinetic, strain, external, dissipated, parametric, residual, equation)

@@ -19,7 +19,7 @@ from .config import Case
 from .errors import ConfigError
 from .materials import beam_properties
 from .modal import natural_frequencies
-from .newmark import Rayleigh, integrate
+from .newmark import EnergyBalance, Rayleigh, energy_balance, integrate
 from .stress import equivalent_stress
 
 
@@ -41,6 +41,7 @@ class CaseResult:
     equivalent_stress: np.ndarray      # (n_t, n_l, n_s) Pa
     modal_time: np.ndarray             # (n_m,) s
     natural_frequency: np.ndarray      # (n_m, n_modes) Hz
+    balance: EnergyBalance             # energy bookkeeping and equation residual per step
     rayleigh: tuple[float, float]      # (a 1/s, b s): C = a M + b K
     damping_frequencies: tuple[float, float]   # Hz, where the damping ratios hold
     n_dof: int
@@ -166,11 +167,14 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     a, b = rayleigh_coefficients(case.damping.ratios, f_damp)
     damping = Rayleigh(a, b) if (a != 0 or b != 0) else None
 
+    n = assembler.n_dof
+    loads = np.empty((n_steps + 1, n))
+
     def system(k):
         M, K = assembler.matrices(k)
-        return M, damping, K, assembler.load(k)
+        loads[k] = assembler.load(k)
+        return M, damping, K, loads[k]
 
-    n = assembler.n_dof
     if integ.initial_state == "static":
         u0, v0, a0 = quasi_static_start(assembler, integ.time_step, n_steps)
     else:
@@ -179,6 +183,8 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
                         beta=integ.beta, gamma=integ.gamma, progress=progress)
 
     steps = np.arange(n_steps + 1)
+    balance = energy_balance(history, loads, lambda X: assembler.product("M", X, steps),
+                             lambda X: assembler.product("K", X, steps), damping)
     strains = assembler.strains(history.displacement, steps)
     sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
                               G=mech.link_material.shear_modulus, r=mech.section.radius,
@@ -199,6 +205,7 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
         equivalent_stress=sigma,
         modal_time=time[instants],
         natural_frequency=freq,
+        balance=balance,
         rayleigh=(a, b),
         damping_frequencies=tuple(float(f) for f in f_damp),
         n_dof=n,
