@@ -118,20 +118,21 @@ def rigid_actuator_forces(case: Case, poses, kin) -> tuple[np.ndarray, np.ndarra
     return forces[:, :n_l], forces[:, n_l:]
 
 
-def quasi_static_start(assembler: SystemAssembler, dt: float, n_steps: int):
+def quasi_static_start(case: Case, n_dof: int, delta: float = 1e-4):
     """The quasi-static state at t = 0: u_s = K⁻¹ Q and its first two rates.
 
-    The rates come from u_s at the first three instants (one-sided second-order differences).
-    Starting from the acceleration of the equation itself, M⁻¹(Q − C u̇ − K u), would put the
-    damping force of the stiff, unresolved modes into ü_0, and average-acceleration Newmark,
-    which does not dissipate, would carry that as an oscillation at the Nyquist frequency.
+    The rates come from u_s at t = 0, δ, 2δ (one-sided second-order differences, δ = 0.1 ms,
+    independent of the time step, so that every step size starts from the same state). Starting
+    from the acceleration of the equation itself, M⁻¹(Q − C u̇ − K u), would put the damping force
+    of the stiff, unresolved modes into ü_0, and average-acceleration Newmark, which does not
+    dissipate, would carry that as an oscillation at the Nyquist frequency.
     """
-    k = np.arange(min(3, n_steps + 1))
-    u = np.array([solve(assembler.matrices(i)[1], assembler.load(i)) for i in k])
-    if len(k) < 3:
-        return u[0], np.zeros_like(u[0]), np.zeros_like(u[0])
-    v0 = (-3 * u[0] + 4 * u[1] - u[2]) / (2 * dt)
-    a0 = (u[0] - 2 * u[1] + u[2]) / dt**2
+    times = np.array([0.0, delta, 2 * delta])
+    poses = nominal_motion(case, times)
+    assembler = build_assembler(case, poses, limb_kinematics(case, poses)[0])
+    u = np.array([solve(assembler.matrices(i)[1], assembler.load(i)) for i in range(3)])
+    v0 = (-3 * u[0] + 4 * u[1] - u[2]) / (2 * delta)
+    a0 = (u[0] - 2 * u[1] + u[2]) / delta**2
     return u[0], v0, a0
 
 
@@ -176,7 +177,7 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
         return M, damping, K, loads[k]
 
     if integ.initial_state == "static":
-        u0, v0, a0 = quasi_static_start(assembler, integ.time_step, n_steps)
+        u0, v0, a0 = quasi_static_start(case, n)
     else:
         u0, v0, a0 = np.zeros(n), np.zeros(n), None
     history = integrate(system, n_steps, integ.time_step, u0, v0, a0_initial=a0,
