@@ -1,0 +1,49 @@
+"""The command line as a user runs it: a case to netCDF, and the modes table."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from elastokin.cli import main
+from elastokin.dataset import read_dataset
+
+REFERENCE = Path(__file__).parents[1] / "config" / "reference.yaml"
+SHORT = ["--set", "trajectory.duration=0.02", "--set", "integration.time_step=1e-3",
+         "--set", "modal.n_instants=2"]
+
+
+def test_run_writes_a_traceable_dataset(tmp_path, capsys):
+    out = tmp_path / "sub" / "case.nc"
+    assert main(["run", str(REFERENCE), "-o", str(out), *SHORT,
+                 "--set", "section.radius=0.002"]) == 0
+    assert "reference: 20 steps" in capsys.readouterr().out
+    ds = read_dataset(out)
+    assert ds.sizes["time"] == 21 and ds.sizes["modal_time"] == 2
+    assert ds.attrs["link_radius_m"] == 0.002
+    assert "radius: 0.002" in ds.attrs["configuration"]
+    assert sorted(p.name for p in out.parent.iterdir()) == ["case.nc"]
+    # the 2 mm section: 100x smaller bending stiffness, so much lower frequencies than 92 Hz
+    assert float(ds.natural_frequency[0, 0]) < 20
+
+
+def test_modes_prints_a_table(capsys):
+    assert main(["modes", str(REFERENCE), "--time", "0", "0.5", "-n", "3"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("natural frequencies of 'reference', Hz (171 DOF)")
+    assert len(lines) == 2 + 3
+    f = np.array([[float(x) for x in line.split()[1:]] for line in lines[2:]])
+    assert f.shape == (3, 2) and np.all(f > 0) and np.all(np.diff(f, axis=0) > 0)
+    assert abs(f[0, 0] - 91.82) < 0.05
+
+
+def test_modes_refuses_a_time_outside_the_trajectory(capsys):
+    assert main(["modes", str(REFERENCE), "--time", "2.5"]) == 2
+    assert "--time: expected instants in [0, 1] s, got 2.5" in capsys.readouterr().err
+
+
+def test_console_script_is_installed():
+    proc = subprocess.run([sys.executable, "-m", "elastokin.cli", "--version"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout.startswith("elastokin ")
