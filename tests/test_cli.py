@@ -47,3 +47,14 @@ def test_console_script_is_installed():
     proc = subprocess.run([sys.executable, "-m", "elastokin.cli", "--version"],
                           capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.startswith("elastokin ")
+
+
+def test_literal_two_millimetre_section_is_flagged(tmp_path, capsys):
+    # the paper's printed area (4π mm², r = 2 mm) sags the platform by more than a link length:
+    # the run completes but says the linear model is void there
+    out = tmp_path / "thin.nc"
+    assert main(["run", str(REFERENCE), "-o", str(out), *SHORT, "--set",
+                 "section.radius=0.002"]) == 0
+    err = capsys.readouterr().err
+    assert "elastokin: warning: small-deformation assumption violated" in err
+    assert "small-deformation" in read_dataset(out).attrs["model_warnings"]

@@ -121,8 +121,9 @@ def test_rigid_actuator_forces_hold_the_platform():
     f, lam = solver.rigid_actuator_forces(case, poses, kin)
     e, arm = kin.direction[0], kin.arm[0]
     axis = case.mechanism.revolute_limbs[0]
-    force = (f[0, :, None] * e).sum(0) + lam[0, 0] * axis
-    moment = np.cross(arm, f[0, :, None] * e).sum(0) + lam[0, 0] * np.cross(arm[0], axis)
+    on_platform = -f[0, :, None] * e                 # a limb in tension pulls B towards A_m
+    force = on_platform.sum(0) + lam[0, 0] * axis
+    moment = np.cross(arm, on_platform).sum(0) + lam[0, 0] * np.cross(arm[0], axis)
     m = case.mechanism.platform.mass
     np.testing.assert_allclose(force + m * case.mechanism.gravity, 0, atol=1e-9 * m * 9.81)
     np.testing.assert_allclose(moment, 0, atol=1e-9 * m * 9.81)

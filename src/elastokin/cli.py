@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time as clock
+import warnings
 
 import numpy as np
 
@@ -63,12 +64,16 @@ def _parser() -> argparse.ArgumentParser:
 def _run(args) -> None:
     from .config import load_case
     from .dataset import to_dataset, write_dataset
-    from .solver import simulate
+    from .solver import ModelValidityWarning, simulate
 
     case = load_case(args.config, args.overrides)
     n_steps = case.integration.n_steps(case.trajectory.duration)
     start = clock.perf_counter()
-    result = simulate(case, progress=_Progress(n_steps))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ModelValidityWarning)
+        result = simulate(case, progress=_Progress(n_steps))
+    for w in caught:
+        print(f"elastokin: warning: {w.message}", file=sys.stderr)
     path = write_dataset(to_dataset(case, result), args.output)
     peak = result.equivalent_stress.max()
     print(f"{case.name}: {n_steps} steps, {result.n_dof} DOF, "

@@ -66,7 +66,8 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
                               "condition number of the 6x6 wrench matrix"),
         actuator_force=_var(("time", "limb"), result.actuator_force, "N",
                             "rigid-body actuator force along the limb",
-                            description="inverse dynamics of the rigid platform (weight and "
+                            description="inverse dynamics of the rigid platform on two-force "
+                            "limbs and the R-P-S constraint (platform weight and "
                             "inertia; link masses neglected), tension positive"),
         equivalent_stress=_var(("time", "limb", "station"), result.equivalent_stress, "Pa",
                                "von Mises equivalent stress in the link",
@@ -75,6 +76,10 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
                                    "maximum equivalent stress along the link"),
         peak_equivalent_stress=_var(("limb",), peak.max(axis=0), "Pa",
                                     "maximum equivalent stress along the link over time"),
+        buckling_ratio=_var(("time", "limb"), result.buckling_ratio, "1",
+                            "largest axial compression over the Euler buckling load",
+                            description="clamped at the cylinder exit, pinned at the spherical "
+                            "joint: P_cr = 20.19 E I / L^2"),
         natural_frequency=_var(("modal_time", "mode"), result.natural_frequency, "Hz",
                                "natural frequency of the instantaneous structure"),
     )
@@ -136,6 +141,7 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
         "link_radius_m": mech.section.radius,
         "relative_energy_residual": float(np.abs(bal.residual).max() / energy_scale),
         "max_equation_residual": float(bal.equation_residual.max()),
+        "model_warnings": "; ".join(result.warnings) or "none",
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)

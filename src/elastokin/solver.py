@@ -8,6 +8,7 @@ into a self-describing xarray dataset.
 from __future__ import annotations
 
 from dataclasses import dataclass
+import warnings
 from typing import Callable
 
 import numpy as np
@@ -39,6 +40,8 @@ class CaseResult:
     constraint_force: np.ndarray       # (n_t, n_revolute) N, along the revolute axes
     station_fraction: np.ndarray       # (n_s,)
     equivalent_stress: np.ndarray      # (n_t, n_l, n_s) Pa
+    buckling_ratio: np.ndarray         # (n_t, n_l) largest compression / Euler load of the link
+    warnings: tuple[str, ...]          # where the linear KED model is outside its assumptions
     modal_time: np.ndarray             # (n_m,) s
     natural_frequency: np.ndarray      # (n_m, n_modes) Hz
     balance: EnergyBalance             # energy bookkeeping and equation residual per step
@@ -102,8 +105,9 @@ def rayleigh_coefficients(ratios, frequencies) -> tuple[float, float]:
 
 
 def rigid_actuator_forces(case: Case, poses, kin) -> tuple[np.ndarray, np.ndarray]:
-    """Actuator forces (n_t, n_l) and revolute constraint forces (n_t, n_r), N, that move the
-    rigid platform along its nominal path (platform weight and inertia; link masses neglected)."""
+    """Actuator forces (n_t, n_l), tension positive, and revolute constraint forces on the
+    platform along the revolute axes (n_t, n_r), N, that move the rigid platform along its
+    nominal path with two-force limbs (platform weight and inertia; link masses neglected)."""
     mech = case.mechanism
     axes = mech.revolute_limbs
     W = kinematics.wrench_matrix(kin, list(axes), list(axes.values()))
@@ -113,9 +117,44 @@ def rigid_actuator_forces(case: Case, poses, kin) -> tuple[np.ndarray, np.ndarra
     Iw = (I_world @ w[..., None])[..., 0]
     required = np.concatenate([pf.mass * (poses.acceleration - mech.gravity),
                                (I_world @ dw[..., None])[..., 0] + np.cross(w, Iw)], axis=-1)
-    forces = np.linalg.solve(np.swapaxes(W, -1, -2), required[..., None])[..., 0]
+    push = np.linalg.solve(np.swapaxes(W, -1, -2), required[..., None])[..., 0]
     n_l = len(mech.limbs)
-    return forces[:, :n_l], forces[:, n_l:]
+    # W's rows are forces on the platform along e_m (away from the base): a push; report tension
+    return -push[:, :n_l], push[:, n_l:]
+
+
+class ModelValidityWarning(UserWarning):
+    """The case runs outside the assumptions of linear KED (small deformation, no buckling)."""
+
+
+def buckling_ratio(case: Case, axial_strain: np.ndarray, exposed_length: np.ndarray) -> np.ndarray:
+    """Largest compressive axial force of each link over its Euler load, (n_t, n_l).
+
+    The exposed link is clamped at the cylinder exit and pinned at the spherical joint:
+    P_cr = π² E I / (0.6992 L)² = 20.19 E I / L² (Timoshenko & Gere, *Theory of Elastic
+    Stability*, §2.5). The model has no geometric stiffness, so near 1 its results are void.
+    """
+    mat, sec = case.mechanism.link_material, case.mechanism.section
+    compression = np.maximum(0.0, -(mat.youngs_modulus * sec.area * axial_strain).min(axis=-1))
+    critical = 20.19 * mat.youngs_modulus * sec.second_moment / exposed_length**2
+    return compression / critical
+
+
+def validity_warnings(case: Case, displacement, exposed_length, ratio, time) -> list[str]:
+    """Warnings where the linear model is used outside its assumptions."""
+    notes = []
+    sag = np.abs(displacement[:, :3]).max()
+    shortest = exposed_length.min()
+    if sag > 0.01 * shortest:
+        notes.append(f"small-deformation assumption violated: platform displacement error "
+                     f"{sag:.3g} m is {100 * sag / shortest:.0f}% of the shortest exposed link "
+                     f"({shortest:.3g} m); linear KED results are not physical")
+    k, m = np.unravel_index(np.argmax(ratio), ratio.shape)
+    if ratio[k, m] > 0.5:
+        notes.append(f"limb {case.mechanism.limbs[m].name} at t = {time[k]:.4g} s: axial "
+                     f"compression is {ratio[k, m]:.2g} times its Euler buckling load "
+                     "(no geometric stiffness in the model)")
+    return notes
 
 
 def quasi_static_start(case: Case, n_dof: int, delta: float = 1e-4):
@@ -190,6 +229,11 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
                               G=mech.link_material.shear_modulus, r=mech.section.radius,
                               formula=case.stress_formula)
+    ratio = buckling_ratio(case, strains["axial_strain"], kin.length - mech.cylinder_length)
+    notes = validity_warnings(case, history.displacement, kin.length - mech.cylinder_length,
+                              ratio, time)
+    for note in notes:
+        warnings.warn(note, ModelValidityWarning, stacklevel=2)
     actuator, constraint = rigid_actuator_forces(case, poses, kin)
     return CaseResult(
         time=time,
@@ -204,6 +248,8 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
         constraint_force=constraint,
         station_fraction=assembler.link.station_fraction,
         equivalent_stress=sigma,
+        buckling_ratio=ratio,
+        warnings=tuple(notes),
         modal_time=time[instants],
         natural_frequency=freq,
         balance=balance,
