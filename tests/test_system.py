@@ -199,3 +199,27 @@ def test_energy_balance_of_the_moving_robot_closes_at_second_order():
     assert residual[0] < 1e-6
     order = np.log2(residual[0] / residual[1])
     assert 1.7 < order < 2.6, (order, residual)   # measured 2.3
+
+
+def test_structured_step_equals_the_assembled_matrices():
+    # the fused, matrix-free step of the integrator against the explicitly assembled M, K, Q
+    from elastokin.newmark import MatrixStep, Rayleigh
+
+    case = elastokin.load_case(REFERENCE, ["trajectory.duration=0.01",
+                                           "integration.time_step=1e-3", "modal.n_instants=2"])
+    poses = solver.nominal_motion(case, np.linspace(0, 0.01, 11))
+    asm = solver.build_assembler(case, poses, solver.limb_kinematics(case, poses)[0])
+    damping = Rayleigh(3.0, 2e-5)
+    rng = np.random.default_rng(5)
+    x = rng.normal(size=(3, asm.n_dof))
+    for k in (0, 7):
+        M, K = asm.matrices(k)
+        dense = MatrixStep(M.to_dense(), damping, K.to_dense(), asm.load(k))
+        fast = asm.step(k, damping)
+        np.testing.assert_allclose(fast.load, asm.loads()[k], rtol=1e-12, atol=1e-12)
+        A = dense.effective(4e6, 2e3, 1.0)
+        np.testing.assert_allclose(fast.effective(4e6, 2e3, 1.0).to_dense(), A, rtol=1e-12,
+                                   atol=1e-14 * np.abs(A).max())
+        ref = dense.apply(*x)
+        np.testing.assert_allclose(fast.apply(*x), ref, rtol=1e-10,
+                                   atol=1e-12 * np.abs(ref).max())

@@ -243,6 +243,19 @@ class SystemAssembler:
         K = self._arrow(self._K, s, T, np.zeros((6, 6)))
         return M, K
 
+    def loads(self) -> np.ndarray:
+        """Q_q at every instant, (n_t, n_dof), batched (see :meth:`load`)."""
+        g = self.structure.link_load_field
+        F = self._t * ((self._t * g) @ self.link.M_hat.T)
+        T = self.structure.transfer
+        Q0 = self.structure.platform_load + np.einsum("tkai,tka->ti", T, F[:, :, self.link.tip])
+        return np.concatenate([Q0, F[:, :, self.link.free].reshape(len(F), -1)], axis=1)
+
+    def step(self, k: int, damping=None, load: np.ndarray | None = None) -> "KedStep":
+        """The system at instant k for :func:`elastokin.newmark.integrate`, with Rayleigh
+        ``damping`` (or None) folded in and the matrices never formed beyond the blocks."""
+        return KedStep(self, k, damping, self.load(k) if load is None else load)
+
     def link_matrices(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Full-link (M, K), each (n_l, N, N), local frames, at instant k (before constraints)."""
         t, s = self.scales(k)
@@ -299,3 +312,47 @@ class SystemAssembler:
             scaled = zeta * Le ** (d - order)
             out[quantity] = np.einsum("sj,tkj->tks", self.link.recovery[quantity], scaled)
         return out
+
+
+class KedStep:
+    """The KED system at one instant in the :class:`~elastokin.newmark.StepSystem` protocol.
+
+    ``effective`` builds c_M M + c_C C + c_K K as one :class:`ArrowMatrix` directly from the
+    scaled reference blocks; ``apply`` multiplies through the links (ζ = G q, y = Gᵀ A ζ)
+    without forming a matrix.
+    """
+
+    def __init__(self, assembler: SystemAssembler, k: int, damping, load: np.ndarray):
+        self.asm, self.k, self.load = assembler, k, load
+        self.a, self.b = (0.0, 0.0) if damping is None else (damping.a, damping.b)
+
+    def effective(self, c_mass: float, c_damping: float, c_stiffness: float) -> ArrowMatrix:
+        asm, k = self.asm, self.k
+        f, c = asm.link.free, asm.link.tip
+        alpha = np.sqrt(c_stiffness + c_damping * self.b)
+        beta = np.sqrt(c_mass + c_damping * self.a)
+        s, t = alpha * asm._s[k], beta * asm._t[k]
+        sf, sc, tf, tc = s[:, f], s[:, c], t[:, f], t[:, c]
+        (Mff, Mfc, Mcc), (Kff, Kfc, Kcc) = asm._M, asm._K
+        body = sf[:, :, None] * Kff * sf[:, None, :] + tf[:, :, None] * Mff * tf[:, None, :]
+        T = asm.structure.transfer[k]
+        coupling = (sf[:, :, None] * Kfc * sc[:, None, :]
+                    + tf[:, :, None] * Mfc * tc[:, None, :]) @ T
+        tip = sc[:, :, None] * Kcc * sc[:, None, :] + tc[:, :, None] * Mcc * tc[:, None, :]
+        head = beta**2 * asm.structure.platform_mass[k] + np.einsum("kai,kab,kbj->ij", T, tip, T)
+        return ArrowMatrix(head, coupling, body)
+
+    def apply(self, x_mass, x_damping, x_stiffness) -> np.ndarray:
+        zero = np.zeros_like(self.load)
+        xm = zero if x_mass is None else x_mass
+        xk = zero if x_stiffness is None else x_stiffness
+        if x_damping is not None:
+            xm, xk = xm + self.a * x_damping, xk + self.b * x_damping
+        asm, k = self.asm, self.k
+        t, s = asm._t[k], asm._s[k]
+        zeta = asm.link_dofs(np.stack([xm, xk]), np.array([k, k]))
+        y = t * ((t * zeta[0]) @ asm.link.M_hat.T) + s * ((s * zeta[1]) @ asm.link.K_hat.T)
+        T = asm.structure.transfer[k]
+        head = np.einsum("kaj,ka->j", T, y[:, asm.link.tip]) \
+            + asm.structure.platform_mass[k] @ xm[:6]
+        return np.concatenate([head, y[:, asm.link.free].ravel()])

@@ -1,9 +1,10 @@
 """Newmark-β time integration of M(t) ü + C(t) u̇ + K(t) u = Q(t).
 
-Independent of the mechanism: the system is a callable that returns the matrices and the load at
-a step, so time-varying coefficients (the KED "instantaneous structure") are re-evaluated at every
-step. Matrices may be dense arrays or :class:`~elastokin.arrow.ArrowMatrix`; anything with ``@``,
-``+``, scalar ``*`` and :func:`elastokin.arrow.solve` works.
+Independent of the mechanism: the system is a callable that returns, at each step, either the
+matrices and the load ``(M, C, K, Q)`` (dense arrays or :class:`~elastokin.arrow.ArrowMatrix`)
+or an object of the :class:`StepSystem` protocol, which lets a structured system combine and
+apply its matrices without forming them. Either way the time-varying coefficients (the KED
+"instantaneous structure") are re-evaluated at every step.
 
 Book notation (Bathe, *Finite Element Procedures*, §9.2.4): with step ``dt`` and parameters
 ``beta``, ``gamma``,
@@ -22,16 +23,11 @@ conserves the energy of an undamped, unforced constant system.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Protocol
 
 import numpy as np
 
 from .arrow import solve
-
-#: ``system(k) -> (M, C, K, Q)`` at step k (time k·dt); C may be None (no damping) or
-#: :class:`Rayleigh` (C = a M + b K, never formed).
-SystemAtStep = Callable[[int], tuple]
-
 
 @dataclass(frozen=True)
 class Rayleigh:
@@ -39,6 +35,53 @@ class Rayleigh:
 
     a: float
     b: float
+
+
+class StepSystem(Protocol):
+    """The system at one step, as the integrator needs it."""
+
+    load: np.ndarray
+
+    def effective(self, c_mass: float, c_damping: float, c_stiffness: float):
+        """c_mass M + c_damping C + c_stiffness K, as something :func:`~elastokin.arrow.solve`
+        accepts."""
+
+    def apply(self, x_mass, x_damping, x_stiffness) -> np.ndarray:
+        """M x_mass + C x_damping + K x_stiffness (a ``None`` vector contributes nothing)."""
+
+
+class MatrixStep:
+    """:class:`StepSystem` of explicit matrices; C may be None, a matrix or :class:`Rayleigh`."""
+
+    def __init__(self, M, C, K, Q):
+        self.M, self.C, self.K, self.load = M, C, K, Q
+
+    def effective(self, c_mass, c_damping, c_stiffness):
+        C = self.C
+        if isinstance(C, Rayleigh):
+            return (c_stiffness + c_damping * C.b) * self.K + (c_mass + c_damping * C.a) * self.M
+        A = c_stiffness * self.K + c_mass * self.M
+        return A if C is None or c_damping == 0 else A + c_damping * C
+
+    def apply(self, x_mass, x_damping, x_stiffness):
+        C = self.C
+        xm = np.zeros_like(self.load) if x_mass is None else x_mass
+        xk = np.zeros_like(self.load) if x_stiffness is None else x_stiffness
+        if x_damping is not None and isinstance(C, Rayleigh):
+            xm, xk = xm + C.a * x_damping, xk + C.b * x_damping
+        y = self.M @ xm + self.K @ xk
+        if x_damping is not None and C is not None and not isinstance(C, Rayleigh):
+            y = y + C @ x_damping
+        return y
+
+
+#: ``system(k)`` at step k (time k·dt): ``(M, C, K, Q)`` or a :class:`StepSystem`.
+SystemAtStep = Callable[[int], "tuple | StepSystem"]
+
+
+def _step(system: SystemAtStep, k: int) -> StepSystem:
+    s = system(k)
+    return MatrixStep(*s) if isinstance(s, tuple) else s
 
 
 @dataclass(frozen=True)
@@ -70,14 +113,9 @@ class NewmarkResult:
     acceleration: np.ndarray
 
 
-def initial_acceleration(M, C, K, Q, u0, v0) -> np.ndarray:
+def initial_acceleration(step: StepSystem, u0, v0) -> np.ndarray:
     """ü_0 = M⁻¹ (Q − C u̇_0 − K u_0), the acceleration consistent with the initial state."""
-    r = Q - K @ u0
-    if isinstance(C, Rayleigh):
-        r = r - C.a * (M @ v0) - C.b * (K @ v0)
-    elif C is not None:
-        r = r - C @ v0
-    return solve(M, r)
+    return solve(step.effective(1.0, 0.0, 0.0), step.load - step.apply(None, v0, u0))
 
 
 def integrate(system: SystemAtStep, n_steps: int, dt: float, u0, v0, *, beta: float = 0.25,
@@ -88,7 +126,7 @@ def integrate(system: SystemAtStep, n_steps: int, dt: float, u0, v0, *, beta: fl
     Parameters
     ----------
     system : callable
-        ``system(k)`` returns ``(M, C, K, Q)`` at time ``k * dt``.
+        ``system(k)`` returns ``(M, C, K, Q)`` or a :class:`StepSystem` at time ``k * dt``.
     n_steps : int
     dt : float
         Time step, s.
@@ -107,8 +145,8 @@ def integrate(system: SystemAtStep, n_steps: int, dt: float, u0, v0, *, beta: fl
     """
     u = np.array(u0, dtype=float)
     v = np.array(v0, dtype=float)
-    M, C, K, Q = system(0)
-    a = initial_acceleration(M, C, K, Q, u, v) if a0_initial is None else np.array(a0_initial, float)
+    step = _step(system, 0)
+    a = initial_acceleration(step, u, v) if a0_initial is None else np.array(a0_initial, float)
     c0, c1, c2 = 1 / (beta * dt**2), gamma / (beta * dt), 1 / (beta * dt)
     c3, c4, c5 = 1 / (2 * beta) - 1, gamma / beta - 1, dt * (gamma / (2 * beta) - 1)
 
@@ -116,19 +154,9 @@ def integrate(system: SystemAtStep, n_steps: int, dt: float, u0, v0, *, beta: fl
     V, A = np.empty_like(U), np.empty_like(U)
     U[0], V[0], A[0] = u, v, a
     for k in range(1, n_steps + 1):
-        M, C, K, Q = system(k)
-        if isinstance(C, Rayleigh):
-            # C = a M + b K folded into the two matrices: two products and one combination
-            w = c1 * u + c4 * v + c5 * a
-            rhs = Q + M @ (c0 * u + c2 * v + c3 * a + C.a * w) + K @ (C.b * w)
-            K_eff = (1 + c1 * C.b) * K + (c0 + c1 * C.a) * M
-        else:
-            rhs = Q + M @ (c0 * u + c2 * v + c3 * a)
-            K_eff = K + c0 * M
-            if C is not None:
-                rhs = rhs + C @ (c1 * u + c4 * v + c5 * a)
-                K_eff = K_eff + c1 * C
-        u_new = solve(K_eff, rhs)
+        step = _step(system, k)
+        rhs = step.load + step.apply(c0 * u + c2 * v + c3 * a, c1 * u + c4 * v + c5 * a, None)
+        u_new = solve(step.effective(c0, c1, 1.0), rhs)
         a_new = c0 * (u_new - u) - c2 * v - c3 * a
         v = v + dt * ((1 - gamma) * a + gamma * a_new)
         u, a = u_new, a_new

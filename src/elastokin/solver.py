@@ -208,12 +208,10 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     damping = Rayleigh(a, b) if (a != 0 or b != 0) else None
 
     n = assembler.n_dof
-    loads = np.empty((n_steps + 1, n))
+    loads = assembler.loads()
 
     def system(k):
-        M, K = assembler.matrices(k)
-        loads[k] = assembler.load(k)
-        return M, damping, K, loads[k]
+        return assembler.step(k, damping, loads[k])
 
     if integ.initial_state == "static":
         u0, v0, a0 = quasi_static_start(case, n)
