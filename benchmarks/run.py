@@ -1,0 +1,193 @@
+"""Benchmark of elastokin: the solver, the modal analysis, their scaling, and the study.
+
+Run from the repository root::
+
+    python benchmarks/run.py                      # solver and modal benchmarks
+    python benchmarks/run.py --study              # also the tiny and the full default study
+    python benchmarks/run.py --json bench.json    # where the table goes as JSON
+
+Every figure is the median of several repetitions, on one core (BLAS threads pinned to 1).
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import platform  # noqa: E402
+import shutil  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+import scipy  # noqa: E402
+
+import elastokin  # noqa: E402
+from elastokin import solver  # noqa: E402
+from elastokin.modal import natural_frequencies  # noqa: E402
+from elastokin.newmark import MatrixStep, Rayleigh, integrate  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+REFERENCE = ROOT / "config" / "reference.yaml"
+
+
+def machine() -> dict:
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
+            "numpy": np.__version__, "scipy": scipy.__version__,
+            "elastokin": elastokin.__version__, "blas_threads": os.environ["OMP_NUM_THREADS"]}
+
+
+def median_time(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def prepared(overrides=(), n_steps=1000):
+    """The assembler and loads of the reference case along its first ``n_steps`` steps."""
+    case = elastokin.load_case(REFERENCE, list(overrides))
+    dt = case.integration.time_step
+    t = dt * np.arange(n_steps + 1)
+    poses = solver.nominal_motion(case, t)
+    asm = solver.build_assembler(case, poses, solver.limb_kinematics(case, poses)[0])
+    return case, asm, asm.loads()
+
+
+def newmark_rate(overrides=(), n_steps=1000, repeat=5) -> float:
+    """Newmark steps per second, matrices and loads re-evaluated at every step."""
+    case, asm, loads = prepared(overrides, n_steps)
+    damping = Rayleigh(17.2, 1.75e-5)
+    u0 = np.zeros(asm.n_dof)
+    sec = median_time(lambda: integrate(lambda k: asm.step(k, damping, loads[k]), n_steps,
+                                        case.integration.time_step, u0, u0), repeat)
+    return n_steps / sec
+
+
+def modal_time(overrides=(), n_modes=10, repeat=20) -> float:
+    """Seconds for the lowest ``n_modes`` natural frequencies at one pose."""
+    _, asm, _ = prepared(overrides, 2)
+
+    def once():
+        M, K = asm.matrices(0)
+        natural_frequencies(K.to_dense(), M.to_dense(), n_modes)
+    return median_time(once, repeat)
+
+
+def fast_equals_dense(n_steps=200) -> float:
+    """Largest relative difference of the fast (structured) and the dense reference path."""
+    case, asm, loads = prepared((), n_steps)
+    damping = Rayleigh(17.2, 1.75e-5)
+    dt = case.integration.time_step
+    u0 = np.zeros(asm.n_dof)
+    fast = integrate(lambda k: asm.step(k, damping, loads[k]), n_steps, dt, u0, u0)
+
+    def dense(k):
+        M, K = asm.matrices(k)
+        return MatrixStep(M.to_dense(), damping, K.to_dense(), loads[k])
+    ref = integrate(dense, n_steps, dt, u0, u0)
+    return float(np.abs(fast.displacement - ref.displacement).max()
+                 / np.abs(ref.displacement).max())
+
+
+def scaling(kind: str, counts=(4, 8, 16, 32, 64, 128)) -> dict:
+    step, modal = [], []
+    for n in counts:
+        o = [f"discretization.element={kind}", f"discretization.elements_per_link={n}"]
+        steps = max(20, 2000 // n)
+        step.append(1.0 / newmark_rate(o, n_steps=steps, repeat=3))
+        modal.append(modal_time(o, repeat=3 if n > 32 else 10))
+    counts = np.asarray(counts)
+    fit = counts >= 8
+    return {
+        "elements_per_link": counts.tolist(), "seconds_per_step": step, "seconds_per_modal": modal,
+        "step_exponent": float(np.polyfit(np.log(counts[fit]), np.log(np.array(step)[fit]), 1)[0]),
+        "modal_exponent": float(np.polyfit(np.log(counts[fit]), np.log(np.array(modal)[fit]),
+                                           1)[0]),
+    }
+
+
+def study_time(configfile: str | None) -> float:
+    """Wall time of ``snakemake --cores 2`` from a clean results directory."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [shutil.which("snakemake") or "snakemake", "--cores", "2", "-d", tmp, "-s",
+               str(ROOT / "Snakefile"), "--quiet"]
+        if configfile:
+            cmd += ["--configfile", str(ROOT / configfile)]
+        start = time.perf_counter()
+        subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
+        return time.perf_counter() - start
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", default="benchmarks/results.json", help="output file")
+    parser.add_argument("--study", action="store_true", help="also time the studies")
+    parser.add_argument("--no-scaling", action="store_true", help="skip the mesh scaling")
+    args = parser.parse_args(argv)
+
+    out = {"machine": machine()}
+    out["newmark_steps_per_s_hermite5"] = newmark_rate()
+    out["newmark_steps_per_s_hermite3"] = newmark_rate(["discretization.element=hermite3"])
+    out["modal_10_modes_s"] = modal_time()
+    out["fast_vs_dense_max_relative_difference"] = fast_equals_dense()
+    if not args.no_scaling:
+        out["scaling_hermite5"] = scaling("hermite5")
+        out["scaling_hermite3"] = scaling("hermite3")
+    try:
+        from validation.opensees_model import benchmark_against_opensees
+    except ImportError as exc:
+        out["opensees"] = f"not run: {exc}"
+    else:
+        out["opensees"] = benchmark_against_opensees()
+    if args.study:
+        out["tiny_study_s"] = study_time("config/tiny.yaml")
+        out["full_study_s"] = study_time(None)
+
+    m = out["machine"]
+    print(f"machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}, numpy {m['numpy']},"
+          f" scipy {m['scipy']}, BLAS threads {m['blas_threads']}")
+    rows = [("Newmark steps/s, hermite5, default mesh", out["newmark_steps_per_s_hermite5"], ">= 10000"),
+            ("Newmark steps/s, hermite3, default mesh", out["newmark_steps_per_s_hermite3"], ""),
+            ("lowest 10 modes at one pose, ms", 1e3 * out["modal_10_modes_s"], "<= 5"),
+            ("fast vs dense path, max rel. difference", out["fast_vs_dense_max_relative_difference"], "round-off")]
+    for kind in ("hermite5", "hermite3"):
+        sc = out.get(f"scaling_{kind}")
+        if sc:
+            rows.append((f"step cost exponent vs elements/link, {kind}", sc["step_exponent"], "<= 1.2"))
+            rows.append((f"modal cost exponent vs elements/link, {kind}", sc["modal_exponent"], "<= 1.2"))
+    if isinstance(out["opensees"], dict):
+        for key, value in out["opensees"].items():
+            rows.append((f"OpenSees: {key}", value, ""))
+    for key in ("tiny_study_s", "full_study_s"):
+        if key in out:
+            rows.append((key.replace("_", " "), out[key], "<= 60" if key == "full_study_s" else ""))
+    width = max(len(r[0]) for r in rows)
+    for name, value, target in rows:
+        print(f"{name:<{width}}  {value:>12.4g}  {target}")
+    Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.json).write_text(json.dumps(out, indent=2))
+    print(f"-> {args.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(ROOT))
+    sys.exit(main())
