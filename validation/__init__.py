@@ -1,0 +1,5 @@
+"""Independent cross-checks of elastokin against other programs (not part of the solver).
+
+:mod:`validation.opensees_model` builds, in OpenSeesPy, the instantaneous structure that
+elastokin analyses at a fixed pose, and extracts the matching elastokin quantities.
+"""
