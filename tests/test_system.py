@@ -31,26 +31,13 @@ def assembler_at_pose(overrides=(), position=(0.95, -0.15, 0.0)):
     return case, kin, solver.build_assembler(case, poses, kin)
 
 
-def link_end_forces(asm, q):
-    """Forces (fixed frame) that the structure applies on each link at its cylinder exit and at
-    its spherical joint, from each link's own stiffness, deformation and load."""
-    M_full, K_full = asm.link_matrices(0)
-    zeta = asm.link_dofs(q[None], np.array([0]))[0]
-    residual = np.einsum("kij,kj->ki", K_full, zeta) - asm.link_loads(0)   # = constraint forces
-    lay = elastokin.elements.layout(asm.link.kind)
-    frames = asm.structure.frames[0]
-    clamp = np.einsum("kab,kb->ka", frames, residual[:, lay.displacement_dofs])
-    tip = np.einsum("kab,kb->ka", frames, residual[:, asm.link.tip])
-    return clamp, tip
-
-
 @pytest.mark.parametrize("element", ["hermite5", "hermite3"])
 @pytest.mark.parametrize("position", [(0.95, -0.15, 0.0), (0.92, -0.12, 0.0)])
 def test_link_forces_balance_the_platform_weight(element, position):
     case, kin, asm = assembler_at_pose([f"discretization.element={element}"], position)
     M, K = asm.matrices(0)
     q = K.solve(asm.load(0))
-    clamp, tip = link_end_forces(asm, q)
+    clamp, tip = asm.link_end_forces(q, 0)
     m, g = case.mechanism.platform.mass, case.mechanism.gravity
     on_platform = -tip                               # action and reaction at each spherical joint
     weight = m * np.linalg.norm(g)

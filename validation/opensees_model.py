@@ -577,18 +577,8 @@ def elastokin_at_pose(case):
 
 
 def elastokin_tip_forces(asm, q, k: int = 0) -> np.ndarray:
-    """Force (n_l, 3), fixed frame, that the platform exerts on each link at S_m.
-
-    (K_m ζ_m − F_m) at the tip displacement DOF, K_m = diag(s) K̂ diag(s) the full link
-    stiffness and F_m = diag(t) M̂ diag(t) g_m the link's consistent load, rotated out of the
-    link frame. (Candidate for a public helper of elastokin's assembler.)
-    """
-    t, s = asm.scales(k)
-    zeta = asm.link_dofs(np.asarray(q)[None], np.array([k]))[0]
-    g = asm.structure.link_load_field[k]
-    K_hat, M_hat, tip = asm.link.K_hat, asm.link.M_hat, asm.link.tip
-    resid = s * np.einsum("ij,kj->ki", K_hat, s * zeta) - t * np.einsum("ij,kj->ki", M_hat, t * g)
-    return np.einsum("kab,kb->ka", asm.structure.frames[k], resid[:, tip])
+    """Force (n_l, 3), fixed frame, that the platform exerts on each link at S_m."""
+    return asm.link_end_forces(q, k)[1]
 
 
 def elastokin_node_motion(asm, q, k: int = 0) -> np.ndarray:

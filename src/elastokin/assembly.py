@@ -301,6 +301,19 @@ class SystemAssembler:
         zeta[:, :, self.link.tip] = (self.structure.transfer[k] @ q[:, None, :6, None])[..., 0]
         return zeta
 
+    def link_end_forces(self, q: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Forces (n_l, 3), fixed frame, that the structure applies on each link at its
+        cylinder exit (the clamp reaction) and at its spherical joint (the platform), from the
+        link's own stiffness, deformation and load: K_m ζ_m − F_m at those DOF (statics)."""
+        _, K = self.link_matrices(k)
+        zeta = self.link_dofs(np.asarray(q)[None], np.array([k]))[0]
+        residual = np.einsum("kij,kj->ki", K, zeta) - self.link_loads(k)
+        frames = self.structure.frames[k]
+        disp = elements.layout(self.link.kind).displacement_dofs
+        clamp = np.einsum("kab,kb->ka", frames, residual[:, disp])
+        tip = np.einsum("kab,kb->ka", frames, residual[:, self.link.tip])
+        return clamp, tip
+
     def strains(self, q: np.ndarray, k: np.ndarray) -> dict[str, np.ndarray]:
         """u′, v″, w″, φ′ at the stress stations: arrays (len(k), n_l, n_stations), SI units."""
         zeta = self.link_dofs(q, k)
