@@ -1,0 +1,30 @@
+# The parametric study of elastokin (DESIGN.md §8): `snakemake --cores 2` from here runs every
+# case, sweep, figure and the report; config/config.yaml is the study, config/README.md explains
+# it. The rules live in workflow/rules/, their scripts (thin adapters) in workflow/scripts/.
+from pathlib import Path
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/sweeps.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        all_targets(),

@@ -1,0 +1,88 @@
+# The parametric study of the 4-UPS-RPS robot (DESIGN.md §8, sweep values of
+# reference-geometry.md). `snakemake --cores 2` runs it; config/README.md explains every key, and
+# workflow/schemas/config.schema.yaml validates this file before any job runs.
+#
+# A case is the base case with some of its keys changed. Each case is named from what it changes
+# (platform.mass=26.28 -> platform_mass-26.28, a case equal to the base case -> base) and computed
+# once, however many sweeps contain it: results/cases/<case>.nc. Each sweep concatenates its cases
+# along its parameters: results/sweeps/<sweep>.nc.
+
+# The base case: a case configuration file (relative to this file), then dotted case keys that
+# change it for the whole study (values are read like `elastokin run --set key=value`).
+base_case: reference.yaml
+overrides: {}
+  # integration.time_step: 1.0e-4         # s, e.g. a finer step for every case
+
+sweeps:
+  # A sweep varies case keys (dotted, as in the case file):
+  #   parameters: {key: values, ...}  the keys vary together (lists of equal length), one dimension
+  #   product:    {key: values, ...}  every combination, one dimension per key
+  # A value list may be given as a mapping {values, name, units, long_name}: `name` is the
+  # dimension in the sweep dataset (default: the key with '_' for '.'), `units` and `long_name`
+  # label it. No parameters: the base case alone, along its trajectory.
+  # `figures`: what to draw from the sweep, each {kind, number, ...}: kind errors_time, stress_time,
+  # frequencies_time (along the path) or errors, stress, frequency (vs a parameter); number: the
+  # source paper's figure number (it starts the file name); axis: {parameter, name, long_name,
+  # units, scale} of a trend figure's horizontal axis (displayed = scale x value).
+
+  pose:
+    description: the reference case along the circle of paper (17), pose dependence
+    parameters: {}
+    figures:
+      - {kind: errors_time, number: 2}
+      - {kind: stress_time, number: 6}
+      - {kind: frequencies_time, number: 10}
+
+  platform_mass:
+    description: platform mass at fixed (aluminium) material; inertia in proportion
+    parameters:
+      platform.mass:
+        values: [26.28, 31.28, 36.28, 41.28, 46.28]   # kg
+        units: kg
+        long_name: platform mass
+    figures:
+      - {kind: errors, number: 3}
+      - {kind: stress, number: 7}
+      - {kind: frequency, number: 11}
+
+  link_radius:
+    description: radius of the links' solid circular section
+    parameters:
+      section.radius:
+        values: [0.016, 0.018, 0.020, 0.022, 0.024]   # m
+        name: link_radius
+        units: m
+        long_name: link radius
+    figures:
+      - {kind: errors, number: 4, axis: {units: mm, scale: 1000}}
+      - kind: stress
+        number: 8
+        axis: {name: link_diameter, long_name: link diameter, units: mm, scale: 2000}
+      - {kind: frequency, number: 13, axis: {units: mm, scale: 1000}}
+
+  materials:
+    description: materials of the platform (its mass scales with the density) and of the links
+    product:
+      materials.platform:
+        values: [steel, aluminium, copper]
+        name: platform_material
+        long_name: platform material
+      materials.links:
+        values: [steel, aluminium, copper]
+        name: link_material
+        long_name: link material
+    figures:
+      - {kind: errors, number: 5}
+      - {kind: stress, number: 9}
+      - {kind: frequency, number: 12}
+
+# Thresholds of the tests of the paper's claims (fractions; the report states them).
+claims:
+  flat_tolerance: 0.01      # a trend is flat when its fitted change over the sweep < 1 % of the mean
+  stress_reference: 6.0e+6  # Pa, the paper's maximum equivalent stress on limb 1 (claim 4)
+  stress_tolerance: 0.25    # claim 4 holds within +-25 % of stress_reference
+  little_influence: 0.10    # "little influence" (claim 7): spread (max - min) / mean < 10 %
+  pose_variation: 0.01      # "varies with the pose" (claim 8): range / mean along the path > 1 %
+
+report:
+  title: Kineto-elastodynamic study of the 4-UPS-RPS parallel robot

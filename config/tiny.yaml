@@ -1,0 +1,32 @@
+# A tiny study for the end-to-end test (tests/test_workflow.py): three cases on a coarse mesh and
+# a short trajectory, one figure of each kind. Run it in a scratch directory instead of
+# config/config.yaml (--replace-workflow-config: do not merge it into config/config.yaml):
+#   snakemake -d SCRATCH --configfile config/tiny.yaml --replace-workflow-config --cores 2
+base_case: reference.yaml
+overrides:
+  integration.time_step: 1.0e-3      # s
+  trajectory.duration: 0.1           # s
+  modal.n_instants: 3
+  modal.n_modes: 4
+  discretization.elements_per_link: 2
+
+sweeps:
+  pose:
+    description: the base case along its (short) trajectory
+    parameters: {}
+    figures:
+      - {kind: errors_time, number: 2}
+      - {kind: frequencies_time, number: 10}
+  platform_mass:
+    description: two platform masses
+    parameters:
+      platform.mass: {values: [26.28, 36.28], units: kg, long_name: platform mass}
+    figures:
+      - {kind: errors, number: 3}
+      - {kind: frequency, number: 11}
+  link_material:
+    description: two link materials
+    parameters:
+      materials.links: {values: [steel, aluminium], name: link_material, long_name: link material}
+    figures:
+      - {kind: stress, number: 9}

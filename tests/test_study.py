@@ -1,0 +1,378 @@
+"""The study logic: case names, sweeps, indicators and the claims' verdicts.
+
+Indicators and verdicts are tested on constructed datasets whose trends are known (rising,
+falling, flat), so that every verdict comes out of the computation, never out of the test.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+import yaml
+
+from elastokin import ConfigError
+from elastokin.study import (
+    BASE,
+    DEFAULT_CLAIM_OPTIONS,
+    PAPER_CLAIMS,
+    Check,
+    Claim,
+    Sweep,
+    build_study,
+    case_name,
+    combine_sweep,
+    dynamic_share,
+    evaluate_claims,
+    format_quantity,
+    format_value,
+    indicator_table,
+    load_study,
+    source_digest,
+    trend,
+)
+
+ROOT = Path(__file__).parents[1]
+CONFIG = ROOT / "config"
+
+
+# ---- constructed case datasets ---------------------------------------------------------------
+
+def fake_case(displacement=1e-5, velocity=1e-6, acceleration=1e-7, stress=(5e6, 4e6, 3e6),
+              f1=100.0, f1_slope=0.0, n_t=201, duration=1.0, **attrs):
+    """A case dataset with constant error magnitudes (along z), constant limb stresses and a
+    first natural frequency f1 + f1_slope t; higher modes at 2, 3, ... f1."""
+    t = np.linspace(0, duration, n_t)
+    comps = ["x", "y", "z", "rx", "ry", "rz"]
+    data = {}
+    for name, value, units in (("displacement_error", displacement, "m"),
+                               ("velocity_error", velocity, "m/s"),
+                               ("acceleration_error", acceleration, "m/s^2")):
+        e = np.zeros((n_t, 6))
+        e[:, 2] = -value
+        data[name] = (("time", "component"), e, {"units": units})
+        data[f"{name}_magnitude"] = (("time",), np.full(n_t, float(value)), {"units": units})
+    limbs = [str(k + 1) for k in range(len(stress))]
+    s = np.tile(np.asarray(stress, float), (n_t, 1))
+    data["max_equivalent_stress"] = (("time", "limb"), s, {"units": "Pa"})
+    tm = np.linspace(0, duration, 5)
+    f = (f1 + f1_slope * tm)[:, None] * np.arange(1, 4)[None, :]
+    data["natural_frequency"] = (("modal_time", "mode"), f, {"units": "Hz"})
+    coords = {"time": t, "component": comps, "limb": limbs, "modal_time": tm, "mode": [1, 2, 3]}
+    return xr.Dataset(data, coords=coords, attrs={"elastokin_version": "test", **attrs})
+
+
+def one_dim_sweep(key, name, values, cases=None):
+    from elastokin.study import Parameter
+
+    cases = cases or [f"{name}-{v}" for v in values]
+    return Sweep(name=name, mode="zip", cases=tuple(cases),
+                 parameters=(Parameter(key=key, name=name, values=tuple(values)),))
+
+
+def sweep_table(key, name, values, make):
+    """Indicator table of a 1-D sweep whose case k is ``make(value_k)``."""
+    sweep = one_dim_sweep(key, name, values)
+    ds = combine_sweep([make(v) for v in values], sweep)
+    return indicator_table(ds, name)
+
+
+# ---- names and the study configuration ------------------------------------------------------
+
+def test_case_names_are_clean_and_sorted():
+    assert case_name({}) == BASE
+    assert case_name({"platform.mass": 26.28}) == "platform_mass-26.28"
+    assert case_name({"section.radius": 0.1 + 0.2}) == "section_radius-0.3"
+    assert case_name({"materials.platform": "steel", "materials.links": "copper"}) == \
+        "materials_links-copper__materials_platform-steel"
+    assert format_value(True) == "true"
+    with pytest.raises(ConfigError, match="file name"):
+        format_value("steel/copper")
+
+
+def test_reference_study_computes_every_case_once():
+    study = load_study(CONFIG / "config.yaml")
+    # base + 4 masses + 4 radii + 8 material combinations (aluminium on steel is the base)
+    assert len(study.cases) == 17
+    mass = study.sweeps["platform_mass"]
+    assert mass.dims == ("platform_mass",)
+    assert mass.cases[2] == BASE  # 36.28 kg is the base case
+    materials = study.sweeps["materials"]
+    assert materials.shape == (3, 3)
+    assert materials.cases.count(BASE) == 1
+    assert "materials_links-copper" in materials.cases  # aluminium platform: only links change
+    assert study.sweeps["pose"].cases == (BASE,)
+    assert study.case_settings("platform_mass-26.28")["platform"]["mass"] == 26.28
+    assert study.case_settings("platform_mass-26.28")["name"] == "platform_mass-26.28"
+    assert sorted(f.number for f in study.figures.values()) == list(range(2, 14))
+    assert "fig08_stress_vs_link_diameter" in study.figures
+    assert all(name.startswith(f"fig{f.number:02d}_") for name, f in study.figures.items())
+
+
+def base_config(**sweeps):
+    return {"base_case": str(CONFIG / "reference.yaml"), "sweeps": sweeps}
+
+
+def test_a_shared_case_is_one_case():
+    study = build_study(base_config(
+        a={"parameters": {"platform.mass": [30.0, 40.0]}},
+        b={"parameters": {"platform.mass": [40.0, 36.28]}}))
+    assert list(study.cases) == [BASE, "platform_mass-30", "platform_mass-40"]
+    assert study.sweeps["b"].cases == ("platform_mass-40", BASE)
+
+
+@pytest.mark.parametrize("sweeps, message", [
+    ({"s": {"parameters": {"platform.mass": [30.0, 30.0000001]}}}, "distinct values"),
+    ({"s": {"parameters": {"platform.mass": [30.0], "section.radius": [0.01, 0.02]}}},
+     "equal length"),
+    ({"s": {"parameters": {"platform.mass": [-1.0]}}},
+     "case 'platform_mass--1': platform.mass: expected a number > 0"),
+    ({"s": {"parameters": {"materials.links": ["unobtanium"]}}}, "unknown material"),
+    ({"s": {"parameters": {}, "figures": [{"kind": "errors"}]}}, "needs a sweep with parameters"),
+    ({"s": {"parameters": {"platform.mass": [30.0]}, "figures": [{"kind": "pie"}]}},
+     "figures.0.kind: expected one of"),
+])
+def test_bad_study_configuration_is_refused_with_its_key(sweeps, message):
+    with pytest.raises(ConfigError, match=message):
+        build_study(base_config(**sweeps))
+
+
+def test_schema_defaults_are_the_package_defaults():
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    claims = schema["properties"]["claims"]["properties"]
+    assert {k: v["default"] for k, v in claims.items()} == DEFAULT_CLAIM_OPTIONS
+
+
+def test_source_digest_separates_the_stages():
+    digests = {part: source_digest(part) for part in ("solver", "study", "plotting", "report")}
+    assert len(set(digests.values())) == 4
+    assert source_digest("solver") == digests["solver"]
+
+
+# ---- sweep datasets --------------------------------------------------------------------------
+
+def test_product_sweep_is_a_grid_of_plain_coordinates(tmp_path):
+    from elastokin.dataset import read_dataset, write_dataset
+    from elastokin.study import Parameter
+
+    p = Parameter("materials.platform", "platform_material", ("steel", "aluminium"))
+    q = Parameter("materials.links", "link_material", ("steel", "aluminium", "copper"))
+    cases = [f"{a}-{b}" for a in p.values for b in q.values]
+    sweep = Sweep("materials", "product", (p, q), tuple(cases))
+    data = [fake_case(displacement=1e-5 * (i + 1)) for i in range(6)]
+    ds = combine_sweep(data, sweep)
+    assert dict(ds["displacement_error_magnitude"].sizes) == \
+        {"platform_material": 2, "link_material": 3, "time": 201}
+    assert list(ds["link_material"].values) == ["steel", "aluminium", "copper"]
+    assert ds["case"].sel(platform_material="aluminium", link_material="copper").item() == \
+        "aluminium-copper"
+    assert not any(isinstance(ix, pd.MultiIndex) for ix in ds.indexes.values())
+    path = write_dataset(ds, tmp_path / "materials.nc")
+    back = read_dataset(path)
+    assert float(back["displacement_error_magnitude"].sel(
+        platform_material="aluminium", link_material="steel").mean()) == pytest.approx(4e-5)
+
+
+# ---- indicators ------------------------------------------------------------------------------
+
+def test_indicators_of_known_signals():
+    ds = fake_case(displacement=2e-5, stress=(6e6, 1e6), f1=90.0, f1_slope=20.0)
+    ramp = np.linspace(0.0, 2.0, ds.sizes["time"])  # mean 1, max 2, rms sqrt(4/3)
+    ds["velocity_error_magnitude"] = ("time", ramp, {"units": "m/s"})
+    table = indicator_table(combine_sweep([ds], Sweep("pose", "zip", (), (BASE,))), "pose")
+
+    def value(q, s, limb=""):
+        return table.query("quantity == @q and statistic == @s and limb == @limb")["value"].item()
+
+    assert value("displacement_error", "mean") == pytest.approx(2e-5)
+    assert value("displacement_error", "rms") == pytest.approx(2e-5)
+    assert value("velocity_error", "mean") == pytest.approx(1.0)
+    assert value("velocity_error", "max") == pytest.approx(2.0)
+    assert value("velocity_error", "rms") == pytest.approx(np.sqrt(4 / 3), rel=1e-2)
+    assert value("equivalent_stress", "max", "1") == pytest.approx(6e6)
+    assert value("equivalent_stress", "mean", "2") == pytest.approx(1e6)
+    assert value("first_natural_frequency", "min") == pytest.approx(90.0)
+    assert value("first_natural_frequency", "max") == pytest.approx(110.0)
+    assert set(table["case"]) == {BASE}
+
+
+def test_dynamic_share_tells_sag_from_vibration():
+    t = np.linspace(0, 1, 5001)
+    slow = 1e-5 * (1 + 0.2 * np.sin(2 * t))            # a sag that changes with the pose
+    fast = 1e-8 * np.sin(2 * np.pi * 100 * t)          # a vibration at f1 = 100 Hz
+    datasets = []
+    for d in (slow, slow + fast):
+        ds = fake_case(n_t=len(t), f1=100.0)
+        disp = np.zeros((len(t), 6))
+        disp[:, 2] = d
+        ds["displacement_error"] = (("time", "component"), disp)
+        ds["velocity_error"] = (("time", "component"), np.gradient(disp, t, axis=0))
+        ds["acceleration_error"] = (("time", "component"),
+                                    np.gradient(np.gradient(disp, t, axis=0), t, axis=0))
+        datasets.append(ds)
+    sweep = one_dim_sweep("damping.ratios.0", "vibration", [0.0, 1.0])
+    v_share, a_share = dynamic_share(combine_sweep(datasets, sweep))
+    assert v_share.values[0] < 0.01 and a_share.values[0] < 0.05       # quasi-static
+    assert v_share.values[1] > 0.1 and a_share.values[1] > 0.5         # vibration dominates
+
+
+# ---- trends and claims -----------------------------------------------------------------------
+
+@pytest.mark.parametrize("y, direction", [
+    ([1.0, 2.0, 3.0, 4.0], "rising"),
+    ([4.0, 3.9, 3.0, 1.0], "falling"),
+    ([2.0, 2.001, 1.999, 2.0], "flat"),
+    ([1.0, 3.0, 2.0, 4.0], "rising"),       # not monotonic, but the fitted slope rises
+])
+def test_trend_direction(y, direction):
+    result = trend([1, 2, 3, 4], y, flat_tolerance=0.01)
+    assert result["direction"] == direction
+
+
+MASSES = [26.28, 31.28, 36.28, 41.28, 46.28]
+
+
+def mass_table(displacement, velocity, acceleration, stress, f1):
+    """A platform-mass sweep whose indicators follow the given functions of the mass."""
+    return sweep_table("platform.mass", "platform_mass", MASSES, lambda m: fake_case(
+        displacement=displacement(m), velocity=velocity(m), acceleration=acceleration(m),
+        stress=stress(m), f1=f1(m)))
+
+
+def verdicts(table, sweeps, claims=None):
+    return {r.claim.number: r for r in evaluate_claims(table, sweeps, claims=claims)}
+
+
+MASS_SWEEP = {"platform_mass": {"platform_mass": "platform.mass"}}
+
+
+def test_claims_follow_the_measured_trends():
+    def rising(m):
+        return 1e-5 * m
+
+    def falling(m):
+        return 1e-3 / m
+
+    def flat(m):
+        return 5e-6
+
+    # the paper's trends: displacement rises, velocity and acceleration fall, f1 falls
+    table = mass_table(rising, falling, falling, lambda m: (1e5 * m, 5e4 * m, 1e4 * m),
+                       lambda m: 1000 / np.sqrt(m))
+    r = verdicts(table, MASS_SWEEP)
+    assert r[1].verdict == "reproduced"
+    assert r[5].verdict == "reproduced"
+    assert r[9].verdict == "reproduced"
+    assert r[2].verdict == "not tested"  # no radius sweep
+    assert r[2].checks[0].measured.startswith("not tested")
+
+    # velocity and acceleration errors that rise with the mass, a flat frequency
+    table = mass_table(rising, rising, flat, lambda m: (1e5 * m, 5e4 * m, 1e4 * m),
+                       lambda m: 100.0)
+    r = verdicts(table, MASS_SWEEP)
+    assert r[1].verdict == "not reproduced"
+    assert [c.passed for c in r[1].checks] == [True, False, False]
+    assert "rising" in r[1].checks[1].measured and "flat" in r[1].checks[2].measured
+    assert r[1].reason  # derived from the table, not empty
+    assert r[9].verdict == "not reproduced"
+    assert "flat" in r[9].checks[0].measured
+
+    # one limb whose stress falls with the mass breaks claim 5
+    table = mass_table(rising, falling, falling, lambda m: (1e5 * m, 5e4 * m, 1e8 / m),
+                       lambda m: 1000 / np.sqrt(m))
+    r = verdicts(table, MASS_SWEEP)
+    assert r[5].verdict == "not reproduced"
+    assert "limb 3" in r[5].checks[0].measured
+
+
+def materials_table(f1, displacement=lambda p, lk: 1e-5, stress=lambda p, lk: (5e6, 4e6)):
+    from elastokin.study import Parameter
+
+    names = ("steel", "aluminium", "copper")
+    p = Parameter("materials.platform", "platform_material", names)
+    q = Parameter("materials.links", "link_material", names)
+    combos = [(a, b) for a in names for b in names]
+    sweep = Sweep("materials", "product", (p, q), tuple(f"{a}-{b}" for a, b in combos))
+    ds = combine_sweep([fake_case(f1=f1(a, b), displacement=displacement(a, b),
+                                  stress=stress(a, b)) for a, b in combos], sweep)
+    return indicator_table(ds, "materials")
+
+
+MATERIALS_SWEEP = {"materials": {"platform_material": "materials.platform",
+                                 "link_material": "materials.links"}}
+
+
+def test_material_claims_by_argmax_and_argmin():
+    # highest with steel on steel, lowest with copper links: claim 10 holds
+    def paper(platform, links):
+        return 100.0 + 10 * (platform == "steel") + 10 * (links == "steel") \
+            - 20 * (links == "copper")
+
+    r = verdicts(materials_table(paper), MATERIALS_SWEEP)
+    assert r[10].verdict == "reproduced"
+    assert r[7].verdict == "reproduced"  # stress identical across materials
+
+    # a light platform gives the highest frequency: claim 10 fails on its first check
+    def light(platform, links):
+        return {"aluminium": 100.0, "steel": 60.0, "copper": 55.0}[platform] - \
+            (links == "aluminium") * 20
+
+    r = verdicts(materials_table(light, stress=lambda p, lk: (5e6 * (2 if p == "steel" else 1),
+                                                               4e6)), MATERIALS_SWEEP)
+    assert r[10].verdict == "not reproduced"
+    assert [c.passed for c in r[10].checks] == [False, False]
+    assert "aluminium" in r[10].checks[0].measured
+    assert r[7].verdict == "not reproduced"
+    assert r[7].reason
+
+
+def test_stress_claim_on_limb_one():
+    ds = fake_case(stress=(5.8e6, 4.3e6, 3.0e6))
+    table = indicator_table(combine_sweep([ds], Sweep("pose", "zip", (), (BASE,))), "pose")
+    r = verdicts(table, {"pose": {}})
+    assert r[4].verdict == "reproduced"
+    assert "5.8 MPa" in r[4].checks[1].measured
+    ds = fake_case(stress=(3.0e6, 4.3e6, 3.0e6))
+    table = indicator_table(combine_sweep([ds], Sweep("pose", "zip", (), (BASE,))), "pose")
+    r = verdicts(table, {"pose": {}})
+    assert r[4].verdict == "not reproduced"
+    assert [c.passed for c in r[4].checks] == [False, False]
+
+
+def test_pose_claim_needs_a_varying_frequency():
+    for slope, verdict in ((20.0, "reproduced"), (0.0, "not reproduced")):
+        ds = fake_case(f1=90.0, f1_slope=slope)
+        table = indicator_table(combine_sweep([ds], Sweep("pose", "zip", (), (BASE,))), "pose")
+        assert verdicts(table, {"pose": {}})[8].verdict == verdict
+
+
+def test_a_claim_is_data():
+    claim = Claim(99, 3, "velocity error falls with the mass", (
+        Check("falls", "trend", ("platform.mass",), "velocity_error", "mean", "falling"),))
+    table = mass_table(lambda m: 1e-5, lambda m: 1e-3 / m, lambda m: 1e-7,
+                       lambda m: (1e6, 1e6, 1e6), lambda m: 100.0)
+    (result,) = evaluate_claims(table, MASS_SWEEP, claims=[claim])
+    assert result.verdict == "reproduced"
+    assert len(PAPER_CLAIMS) == 11
+    assert [c.number for c in PAPER_CLAIMS] == list(range(1, 12))
+
+
+def test_format_quantity():
+    assert format_quantity(2.5e-5, "m") == "25 µm"
+    assert format_quantity(5.819e6, "Pa") == "5.82 MPa"
+    assert format_quantity(1.7e-5, "m/s^2") == "17 µm/s²"
+
+
+def test_run_study_without_snakemake(tmp_path):
+    from elastokin.study import run_study
+
+    out = run_study(CONFIG / "tiny.yaml", tmp_path / "results", n_jobs=1, figures=False,
+                    report=False)
+    assert sorted(p.name for p in (tmp_path / "results" / "cases").iterdir()) == \
+        ["base.nc", "materials_links-aluminium.nc", "platform_mass-26.28.nc"]
+    verdict = {r.claim.number: r.verdict for r in out["claims"]}
+    assert verdict[4] == "reproduced"       # 5.8 MPa on limb 1 from the first step on
+    assert verdict[2] == "not tested"       # the tiny study has no radius sweep
+    table = pd.read_csv(out["indicators"])
+    assert set(table["sweep"]) == {"pose", "platform_mass", "link_material"}

@@ -1,0 +1,132 @@
+"""End to end: the Snakemake workflow on the tiny study (config/tiny.yaml) in a scratch directory
+(`snakemake -d`), then the same call again, which must find nothing to do; and a failing case,
+which stops only its dependants and leaves its own error in its log."""
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import zlib
+from pathlib import Path
+
+import pytest
+import yaml
+
+from elastokin.dataset import read_dataset
+from elastokin.study import load_study
+
+ROOT = Path(__file__).parents[1]
+TINY = ROOT / "config" / "tiny.yaml"
+SNAKEMAKE = shutil.which("snakemake", path=f"{Path(sys.executable).parent}{os.pathsep}"
+                                          f"{os.environ.get('PATH', '')}")
+
+pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake is not installed")
+
+
+def snakemake(workdir, configfile, *targets, check=True):
+    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-d", str(workdir), "--configfile",
+           str(configfile), "--replace-workflow-config", "--cores", "2", *targets]
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600,
+                          check=False)
+    if check and proc.returncode != 0:
+        pytest.fail(f"snakemake failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n"
+                    f"{proc.stderr[-4000:]}")
+    return proc
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    workdir = tmp_path_factory.mktemp("tiny")
+    first = snakemake(workdir, TINY)
+    again = snakemake(workdir, TINY)
+    return workdir, first, again, load_study(TINY)
+
+
+def test_every_expected_file_exists(tiny):
+    workdir, _, _, study = tiny
+    results = workdir / "results"
+    expected = [results / "cases" / f"{c}.nc" for c in study.cases]
+    expected += [results / "sweeps" / f"{s}.nc" for s in study.sweeps]
+    expected += [results / "tables" / "indicators" / f"{s}.csv" for s in study.sweeps]
+    expected += [results / "tables" / f for f in ("indicators.csv", "claims.csv", "claims.json")]
+    expected += [results / "figures" / f"{f}.{ext}" for f in study.figures for ext in ("png", "svg")]
+    expected += [results / "report" / "report.html", results / "report" / "report.pdf"]
+    missing = [str(p.relative_to(workdir)) for p in expected if not p.is_file()]
+    assert not missing
+    assert len(study.cases) == 3  # base, one more mass, one more link material
+
+
+def test_sweeps_have_their_parameter_as_a_dimension(tiny):
+    workdir, *_ = tiny
+    mass = read_dataset(workdir / "results" / "sweeps" / "platform_mass.nc")
+    assert list(mass["platform_mass"].values) == [26.28, 36.28]
+    assert mass["platform_mass"].attrs["units"] == "kg"
+    assert mass["displacement_error"].dims == ("platform_mass", "time", "component")
+    assert list(mass["case"].values) == ["platform_mass-26.28", "base"]
+    links = read_dataset(workdir / "results" / "sweeps" / "link_material.nc")
+    assert list(links["link_material"].values) == ["steel", "aluminium"]
+    assert "link_material" in links["max_equivalent_stress"].dims
+    pose = read_dataset(workdir / "results" / "sweeps" / "pose.nc")
+    assert pose.attrs["sweep"] == "pose" and pose.sizes["time"] == 101
+
+
+def test_figures_are_images(tiny):
+    workdir, _, _, study = tiny
+    for name in study.figures:
+        png = (workdir / "results" / "figures" / f"{name}.png").read_bytes()
+        svg = (workdir / "results" / "figures" / f"{name}.svg").read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000, name
+        assert b"<svg" in svg[:2000] and len(svg) > 10_000, name
+
+
+def test_report_holds_every_figure_and_the_claims(tiny):
+    workdir, _, _, study = tiny
+    html = (workdir / "results" / "report" / "report.html").read_text()
+    for name in study.figures:
+        assert f'id="{name}"' in html
+    assert html.count('src="data:image/png;base64,') == len(study.figures)
+    assert not re.search(r'(src|href)="(https?:)?//', html)  # self-contained
+    assert 'id="claims"' in html
+    for verdict in ("reproduced", "not tested"):
+        assert f">{verdict}</td>" in html
+    assert html.count('class="verdict') == 11
+    claims = yaml.safe_load((workdir / "results" / "tables" / "claims.json").read_text())
+    assert [c["number"] for c in claims] == list(range(1, 12))
+    pdf = (workdir / "results" / "report" / "report.pdf").read_bytes()
+    assert pdf[:5] == b"%PDF-"
+    assert pdf_pages(pdf) >= 3
+
+
+def pdf_pages(pdf: bytes) -> int:
+    """The number of page objects of a PDF, also inside compressed object streams."""
+    texts = [pdf]
+    for stream in re.findall(rb"stream\r?\n(.*?)endstream", pdf, flags=re.DOTALL):
+        try:
+            texts.append(zlib.decompress(stream))
+        except zlib.error:
+            pass
+    return sum(len(re.findall(rb"/Type\s*/Page(?![s\w])", t)) for t in texts)
+
+
+def test_second_call_has_nothing_to_do(tiny):
+    _, first, again, _ = tiny
+    assert "Finished" in first.stdout + first.stderr
+    assert "Nothing to be done" in again.stdout + again.stderr
+
+
+def test_a_failing_case_stops_only_its_dependants(tmp_path):
+    config = {"base_case": str(ROOT / "config" / "reference.yaml"),
+              "overrides": yaml.safe_load(TINY.read_text())["overrides"],
+              # limbs reach 0.95 m and more along the path: outside the stroke, refused
+              "sweeps": {"stroke": {"parameters": {"mechanism.max_length": [1.451, 0.95]}}}}
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(config))
+    proc = snakemake(tmp_path, path, "results/sweeps/stroke.nc", check=False)
+    assert proc.returncode != 0
+    bad = "mechanism_max_length-0.95"
+    log = (tmp_path / "results" / "logs" / "cases" / f"{bad}.log").read_text()
+    assert "elastokin: error:" in log and "0.95" in log
+    assert not (tmp_path / "results" / "cases" / f"{bad}.nc").exists()
+    assert (tmp_path / "results" / "cases" / "base.nc").is_file()  # the other case is intact
+    assert not (tmp_path / "results" / "sweeps" / "stroke.nc").exists()

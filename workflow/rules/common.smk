@@ -1,0 +1,60 @@
+# The study, built once from the validated configuration, and the paths of its results. All the
+# logic (case names, sweeps, indicators, claims) is in elastokin.study; this file only asks it.
+from pathlib import Path
+
+from elastokin import study as ek
+from elastokin.config import read_settings
+
+
+def study_config_dir():
+    """The directory relative paths of the study resolve from: that of the last configuration
+    file that sets base_case, the command line's (--configfile) before config/config.yaml.
+    """
+    given = [Path(p).resolve() for p in workflow.overwrite_configfiles or ()]
+    own = [Path(p).resolve() for p in workflow.configfiles]
+    for path in [*reversed(given), *reversed([p for p in own if p not in given])]:
+        if "base_case" in (read_settings(path) or {}):
+            return path.parent
+    return Path(workflow.basedir) / "config"
+
+
+STUDY = ek.build_study(config, study_config_dir())
+SOURCE = {part: ek.source_digest(part) for part in ek.SOURCE_PARTS}
+
+
+wildcard_constraints:
+    case="[^/]+",
+    sweep="[^/]+",
+    figure="[^/]+",
+
+
+def case_path(name):
+    return f"results/cases/{name}.nc"
+
+
+def sweep_cases(wildcards):
+    """The case datasets of a sweep, in the order of its grid."""
+    return [case_path(name) for name in STUDY.sweep(wildcards.sweep).cases]
+
+
+def figure_inputs(wildcards):
+    sweep = STUDY.figure(wildcards.figure).sweep
+    return {
+        "sweep": f"results/sweeps/{sweep}.nc",
+        "table": f"results/tables/indicators/{sweep}.csv",
+    }
+
+
+def all_targets():
+    """Everything `snakemake` builds by default: every case, sweep, table, figure, the report."""
+    return [
+        *(case_path(name) for name in STUDY.cases),
+        *expand("results/sweeps/{sweep}.nc", sweep=STUDY.sweeps),
+        "results/tables/indicators.csv",
+        "results/tables/claims.csv",
+        *expand(
+            "results/figures/{figure}.{ext}", figure=STUDY.figures, ext=("png", "svg")
+        ),
+        "results/report/report.html",
+        "results/report/report.pdf",
+    ]

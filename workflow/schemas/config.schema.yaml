@@ -1,0 +1,101 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: elastokin study configuration
+description: >
+  A parametric study of the 4-UPS-RPS robot: a base case and sweeps of its keys
+  (config/config.yaml, explained in config/README.md). Validated before any job runs; the
+  cases of the sweeps are then validated against the case schema of the elastokin package.
+$defs:
+  value:
+    description: a swept value (a number, or a name that becomes part of a file name)
+    oneOf:
+      - type: number
+      - type: boolean
+      - type: string
+        pattern: "^[A-Za-z0-9_.+-]+$"
+  values:
+    type: array
+    minItems: 1
+    items: {$ref: "#/$defs/value"}
+  parameter:
+    description: the values of one dotted case key, as a list or with labels
+    oneOf:
+      - $ref: "#/$defs/values"
+      - type: object
+        additionalProperties: false
+        required: [values]
+        properties:
+          values: {$ref: "#/$defs/values"}
+          name:
+            description: dimension name in the sweep dataset (default the key, '.' -> '_')
+            type: string
+            pattern: "^[A-Za-z_][A-Za-z0-9_]*$"
+          units: {type: string, description: "units of the values, e.g. kg, m"}
+          long_name: {type: string, description: "axis label, e.g. platform mass"}
+  parameters:
+    type: object
+    propertyNames: {pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z0-9_]+)*$"}
+    additionalProperties: {$ref: "#/$defs/parameter"}
+  figure:
+    type: object
+    additionalProperties: false
+    required: [kind]
+    properties:
+      kind:
+        enum: [errors_time, stress_time, frequencies_time, errors, stress, frequency]
+      number: {type: integer, minimum: 1, description: "the source paper's figure number"}
+      name: {type: string, pattern: "^[A-Za-z0-9_.+-]+$", description: "file stem"}
+      caption: {type: string}
+      axis:
+        type: object
+        additionalProperties: false
+        properties:
+          parameter: {type: string, description: "the sweep dimension on the horizontal axis"}
+          name: {type: string, pattern: "^[A-Za-z0-9_.+-]+$"}
+          long_name: {type: string}
+          units: {type: string}
+          scale: {type: number, exclusiveMinimum: 0}
+  sweep:
+    type: object
+    additionalProperties: false
+    properties:
+      description: {type: string}
+      parameters: {$ref: "#/$defs/parameters"}
+      product: {$ref: "#/$defs/parameters"}
+      figures:
+        type: array
+        items: {$ref: "#/$defs/figure"}
+    not: {required: [parameters, product]}
+type: object
+additionalProperties: false
+required: [base_case, sweeps]
+properties:
+  base_case:
+    type: string
+    description: case configuration file, relative to the study configuration file
+  overrides:
+    type: object
+    description: dotted case keys changed for the whole study
+    default: {}
+  sweeps:
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
+    additionalProperties: {$ref: "#/$defs/sweep"}
+  claims:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      flat_tolerance: {type: number, exclusiveMinimum: 0, default: 0.01}
+      stress_reference: {type: number, exclusiveMinimum: 0, default: 6.0e+6}
+      stress_tolerance: {type: number, exclusiveMinimum: 0, default: 0.25}
+      little_influence: {type: number, exclusiveMinimum: 0, default: 0.10}
+      pose_variation: {type: number, exclusiveMinimum: 0, default: 0.01}
+  report:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      title:
+        type: string
+        default: Kineto-elastodynamic study of the 4-UPS-RPS parallel robot

@@ -1,0 +1,11 @@
+"""Adapter of rule report: the HTML and PDF report from the results."""
+
+from elastokin.report import write_report
+from elastokin.study import logged
+
+smk = snakemake  # noqa: F821 (injected by Snakemake)
+
+with logged(smk.log[0]):
+    figures = dict(zip(smk.params.figures, smk.input.figures))
+    write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
+                 figures, smk.output.html, smk.output.pdf)
