@@ -21,8 +21,8 @@ BAD = {
     "unknown material": (["materials.links=unobtanium"],
                          "materials.links: unknown material 'unobtanium'; expected one of:"),
     "unknown element": (["discretization.element=hermite7"],
-                        "discretization.element: expected one of 'hermite5', 'hermite3', got "
-                        "'hermite7'"),
+                        ("discretization.element: expected one of 'hermite5', 'hermite3', got "
+                         "'hermite7'")),
     "no elements": (["discretization.elements_per_link=0"],
                     "discretization.elements_per_link: expected a number >= 1, got 0"),
     "fractional element count": (["discretization.elements_per_link=2.5"],
@@ -76,7 +76,7 @@ def test_bad_configuration_fails_cleanly(name, tmp_path, capsys):
 
 def test_messages_are_distinct(tmp_path, capsys):
     messages = set()
-    for name, (overrides, _) in BAD.items():
+    for overrides, _ in BAD.values():
         args = ["modes", str(REFERENCE)]
         for o in overrides:
             args += ["--set", o]
@@ -109,7 +109,7 @@ def test_command_line_exit_status(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(cfg))
     proc = subprocess.run([sys.executable, "-m", "elastokin.cli", "run", str(bad), "-o",
-                           str(tmp_path / "o.nc")], capture_output=True, text=True)
+                           str(tmp_path / "o.nc")], capture_output=True, text=True, check=False)
     assert proc.returncode == 2
     assert proc.stderr.strip() == "elastokin: error: section.radius: expected a number > 0, got 0"
     assert not (tmp_path / "o.nc").exists()

@@ -45,7 +45,7 @@ def test_modes_refuses_a_time_outside_the_trajectory(capsys):
 
 def test_console_script_is_installed():
     proc = subprocess.run([sys.executable, "-m", "elastokin.cli", "--version"],
-                          capture_output=True, text=True)
+                          capture_output=True, text=True, check=False)
     assert proc.returncode == 0 and proc.stdout.startswith("elastokin ")
 
 

@@ -24,7 +24,7 @@ def sdof(c=0.0, force=lambda t: 0.0, dt=1e-3):
 
 
 def run(system, dt, x0, v0):
-    n = int(round(T_END / dt))
+    n = round(T_END / dt)
     res = integrate(system, n, dt, [x0], [v0])
     return dt * np.arange(n + 1), res.displacement[:, 0]
 
@@ -157,8 +157,8 @@ def test_energy_balance_closes_for_constant_systems(name):
 def test_parametric_work_of_a_stiffening_spring():
     # a spring stiffened while its mass is held still gains ½ ΔK u² of strain energy, all of it
     # parametric work; the balance still closes to second order in the step
-    k_of_t = lambda t: k * (1 + t)                        # noqa: E731
-    system = lambda s: (np.array([[m]]), None, np.array([[k_of_t(s * 1e-4)]]), np.zeros(1))  # noqa
+    k_of_t = lambda t: k * (1 + t)
+    system = lambda s: (np.array([[m]]), None, np.array([[k_of_t(s * 1e-4)]]), np.zeros(1))
     res = integrate(system, 10000, 1e-4, [0.01], [0.0])
     stiffness = k_of_t(1e-4 * np.arange(10001))[:, None]
     b = energy_balance(res, np.zeros((10001, 1)), lambda X: m * X, lambda X: stiffness * X)

@@ -55,7 +55,7 @@ def test_bending_in_both_planes_adds_as_a_resultant(kind):
     # M_resultant r / I, not the sum of the two plane stresses (the "exact" formula), while the
     # paper's formula adds the two curvatures with their signs
     Py, Pz = 300.0, 400.0
-    x, eps = cantilever_strains(kind, 4, {"v": Py, "w": Pz})
+    _, eps = cantilever_strains(kind, 4, {"v": Py, "w": Pz})
     clamp = {q: v[0] for q, v in eps.items()}
     M = np.hypot(Py, Pz) * L
     assert equivalent_stress(**clamp, E=E, G=G, r=r) == pytest.approx(M * r / I, rel=1e-9)

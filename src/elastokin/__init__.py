@@ -7,8 +7,8 @@
 
 __version__ = "0.1.0"
 
-from .config import Case, build_case, load_case  # noqa: E402
-from .errors import (  # noqa: E402
+from .config import Case, build_case, load_case
+from .errors import (
     ConfigError,
     ElastokinError,
     SingularConfigurationError,

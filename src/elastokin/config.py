@@ -13,7 +13,7 @@ import copy
 import math
 import re
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
@@ -55,7 +55,7 @@ class Integration:
     initial_state: InitialState
 
     def n_steps(self, duration: float) -> int:
-        return int(round(duration / self.time_step))
+        return round(duration / self.time_step)
 
 
 @dataclass(frozen=True)
@@ -109,7 +109,7 @@ def load_yaml(text: str):
     return yaml.load(text, Loader=_Loader)
 
 
-@lru_cache(maxsize=None)
+@cache
 def case_schema() -> dict:
     """The JSON schema of a case configuration."""
     text = resources.files("elastokin").joinpath("data/case.schema.yaml").read_text()

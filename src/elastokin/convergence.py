@@ -126,7 +126,7 @@ def time_step_study(settings: dict, time_steps=(2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-
     for dt in steps:
         case = build_case(apply_overrides(base, [f"integration.time_step={float(dt)!r}"]))
         p = _peaks(case)
-        stride = int(round(steps[0] / dt))
+        stride = round(steps[0] / dt)
         r = p["history"]
         histories["displacement_error"].append(r.displacement_error[::stride])
         histories["velocity_error"].append(r.velocity_error[::stride])

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 
 import yaml
@@ -66,7 +66,7 @@ class Section:
         return math.pi * self.radius**4 / 2.0
 
 
-@lru_cache(maxsize=None)
+@cache
 def builtin_materials() -> dict[str, Material]:
     """The built-in materials, by name."""
     text = resources.files("elastokin").joinpath("data/materials.yaml").read_text()
