@@ -58,3 +58,23 @@ def test_literal_two_millimetre_section_is_flagged(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "elastokin: warning: small-deformation assumption violated" in err
     assert "small-deformation" in read_dataset(out).attrs["model_warnings"]
+
+
+def test_user_defined_material(tmp_path):
+    # a material defined in the configuration: titanium Ti-6Al-4V (ASM handbook values)
+    titanium = ("materials.custom={ti64: {density: 4430.0, youngs_modulus: 1.138e+11, "
+                "shear_modulus: 4.4e+10, poisson_ratio: 0.342, source: ASM}}")
+    out = tmp_path / "ti.nc"
+    assert main(["run", str(REFERENCE), "-o", str(out), *SHORT, "--set", titanium,
+                 "--set", "materials.links=ti64"]) == 0
+    ds = read_dataset(out)
+    assert ds.attrs["link_material"] == "ti64"
+    steel = read_dataset_of(tmp_path)
+    # softer links lower the first frequency
+    assert float(ds.natural_frequency[0, 0]) < float(steel.natural_frequency[0, 0])
+
+
+def read_dataset_of(tmp_path):
+    out = tmp_path / "steel.nc"
+    assert main(["run", str(REFERENCE), "-o", str(out), *SHORT]) == 0
+    return read_dataset(out)
