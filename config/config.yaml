@@ -86,3 +86,11 @@ claims:
 
 report:
   title: Kineto-elastodynamic study of the 4-UPS-RPS parallel robot
+  # The report's validation chapter (results/validation/): the base case against OpenSeesPy at
+  # fixed poses, its mesh and time-step convergence, the energy balance of every case. The sizes:
+  validation:
+    element_counts: [1, 2, 4, 8, 16, 32, 64]   # elements per link of the mesh study (64: 2871 DOF)
+    time_steps: [2.0e-3, 1.0e-3, 5.0e-4, 2.5e-4, 1.25e-4]   # s, the time-step study (whole path)
+    opensees:
+      poses: [home, quarter, half, three_quarter, general]   # circle at wt = 0, pi/2, pi, 3pi/2; off it
+      radii: [0.002, 0.020]                    # m, link radii of the cross-check

@@ -1,5 +1,5 @@
 # A tiny study for the end-to-end test (tests/test_workflow.py): three cases on a coarse mesh and
-# a short trajectory, one figure of each kind. Run it in a scratch directory instead of
+# a short trajectory, one figure of each kind, and a small validation chapter. Run it in a scratch directory instead of
 # config/config.yaml (--replace-workflow-config: do not merge it into config/config.yaml):
 #   snakemake -d SCRATCH --configfile config/tiny.yaml --replace-workflow-config --cores 2
 base_case: reference.yaml
@@ -30,3 +30,9 @@ sweeps:
       materials.links: {values: [steel, aluminium], name: link_material, long_name: link material}
     figures:
       - {kind: stress, number: 9}
+
+report:
+  validation:
+    element_counts: [1, 2, 4, 8]
+    time_steps: [2.0e-3, 1.0e-3, 5.0e-4, 2.5e-4]   # s
+    opensees: {poses: [home], radii: [0.020]}

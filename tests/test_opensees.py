@@ -1,4 +1,4 @@
-"""Cross-check of elastokin against OpenSeesPy (issue 4, parts 1 and 2).
+"""Cross-check of elastokin against OpenSeesPy.
 
 The OpenSees model of the structure at a fixed pose is built by ``validation/opensees_model.py``
 (outside the solver) from the case's raw data; see that module for how the spherical joint is

@@ -14,6 +14,7 @@ import pytest
 import yaml
 
 from elastokin.dataset import read_dataset
+from elastokin.plotting import VALIDATION_FIGURES
 from elastokin.study import load_study
 
 ROOT = Path(__file__).parents[1]
@@ -52,6 +53,10 @@ def test_every_expected_file_exists(tiny):
     expected += [results / "tables" / f for f in ("indicators.csv", "claims.csv", "claims.json")]
     expected += [results / "figures" / f"{f}.{ext}" for f in study.figures for ext in ("png", "svg")]
     expected += [results / "report" / "report.html", results / "report" / "report.pdf"]
+    expected += [results / "validation" / f"{name}.nc" for name in
+                 ("opensees", "mesh_convergence", "time_step_convergence", "balances")]
+    expected += [results / "validation" / f"{f}.{ext}" for f in VALIDATION_FIGURES
+                 for ext in ("png", "svg")]
     missing = [str(p.relative_to(workdir)) for p in expected if not p.is_file()]
     assert not missing
     assert len(study.cases) == 3  # base, one more mass, one more link material
@@ -85,7 +90,10 @@ def test_report_holds_every_figure_and_the_claims(tiny):
     html = (workdir / "results" / "report" / "report.html").read_text()
     for name in study.figures:
         assert f'id="{name}"' in html
-    assert html.count('src="data:image/png;base64,') == len(study.figures)
+    for name in VALIDATION_FIGURES:
+        assert f'id="validation_{name}"' in html
+    assert html.count('src="data:image/png;base64,') == len(study.figures) + len(
+        VALIDATION_FIGURES)
     assert not re.search(r'(src|href)="(https?:)?//', html)  # self-contained
     assert 'id="claims"' in html
     for verdict in ("reproduced", "not tested"):
@@ -96,6 +104,35 @@ def test_report_holds_every_figure_and_the_claims(tiny):
     pdf = (workdir / "results" / "report" / "report.pdf").read_bytes()
     assert pdf[:5] == b"%PDF-"
     assert pdf_pages(pdf) >= 3
+
+
+def test_validation_chapter_at_the_tiny_sizes_passes(tiny):
+    """The tiny study's validation targets: OpenSees at one pose and section, the small mesh and
+    step studies, the balances of its three cases; every check passes and the report says so."""
+    workdir, _, _, study = tiny
+    results = workdir / "results" / "validation"
+    opensees = read_dataset(results / "opensees.nc")
+    assert list(opensees["pose"].values) == ["home"]
+    assert list(opensees["link_radius"].values) == [0.02]
+    assert set(opensees["verdict"].values) == {"pass"}
+    mesh = read_dataset(results / "mesh_convergence.nc")
+    assert list(mesh["elements_per_link"].values) == [1, 2, 4, 8]
+    steps = read_dataset(results / "time_step_convergence.nc")
+    assert steps.sizes["time_step"] == 4
+    for ds in (mesh, steps):
+        assert set(ds["check_verdict"].values) <= {"pass", "info"}
+    balances = read_dataset(results / "balances.nc")
+    assert sorted(balances["case"].values) == sorted(study.cases)
+    assert set(balances["energy_verdict"].values) == set(balances["equation_verdict"].values) \
+        == {"pass"}
+    html = (workdir / "results" / "report" / "report.html").read_text()
+    chapter = html[html.index('id="validation"'):html.index('id="provenance"')]
+    for part in ("validation-opensees", "validation-transient", "validation-convergence",
+                 "validation-balances"):
+        assert f'id="{part}"' in chapter
+    assert "✔ pass" in chapter and "✘ fail" not in chapter
+    assert chapter.count("<tr><td>") >= (opensees.sizes["comparison"] // 2
+                                         + len(study.cases))
 
 
 def pdf_pages(pdf: bytes) -> int:

@@ -37,6 +37,38 @@ def observed_order(h, q, floor: float = 0.0) -> float:
     return float(np.polyfit(np.log(h[:-1][keep]), np.log(diff[keep]), 1)[0])
 
 
+def asymptotic_order(h, q, floor: float) -> tuple[float, int]:
+    """Order p of |q_i − q_{i+1}| ∝ h_i^p over the mesh's asymptotic range, and the number of
+    successive differences it is fitted to.
+
+    Discretization differences fall as h^p until they meet round-off, which then grows with
+    the number of DOF (hermite5's first frequency meets it at 4 elements, hermite3's at about
+    64). So the range runs from the coarsest pair while each difference is above ``floor``
+    and falls about as fast as the one before, its local order log(d_i−1/d_i) / log(h_i−1/h_i)
+    at least 3/4 of the previous one (a pre-asymptotic start, whose local orders rise towards
+    p, stays in the fit): the first difference that does not ends it. NaN if fewer than two
+    differences qualify.
+
+    >>> h = 1.0 / np.array([1, 2, 4, 8, 16])
+    >>> q = 1.0 + h**4 - np.array([0, 0, 0, 0, 3e-3])      # round-off at the finest mesh
+    >>> p, n = asymptotic_order(h, q, floor=1e-12)
+    >>> round(p, 6), n
+    (4.0, 3)
+    """
+    h, q = np.asarray(h, float), np.asarray(q, float)
+    diff = np.abs(np.diff(q))
+    local = np.full(diff.size, np.nan)
+    with np.errstate(divide="ignore", invalid="ignore"):     # zero differences: no order
+        local[1:] = np.log(diff[:-1] / diff[1:]) / np.log(h[:-2] / h[1:-1])
+    n = 0
+    while n < diff.size and diff[n] > floor and (
+            n == 0 or (local[n] > 0 and (n == 1 or local[n] >= 0.75 * local[n - 1]))):
+        n += 1
+    if n < 2:
+        return float("nan"), n
+    return float(np.polyfit(np.log(h[:n]), np.log(diff[:n]), 1)[0]), n
+
+
 def _peaks(case) -> dict:
     result = simulate(case)
     return {
@@ -102,8 +134,8 @@ def mesh_study(settings: dict, element_counts=(2, 4, 8, 16, 32, 64),
     h = 1.0 / np.asarray(element_counts, float)
     for name in ("first_frequency", "peak_displacement_error", "peak_equivalent_stress"):
         # differences below ~1e-11 of the value are round-off, not discretization error
-        orders = [observed_order(h, ds[name].sel(element=kind).values,
-                                 floor=1e-11 * float(np.abs(ds[name]).max()))
+        orders = [asymptotic_order(h, ds[name].sel(element=kind).values,
+                                   floor=1e-11 * float(np.abs(ds[name]).max()))[0]
                   for kind in elements]
         ds[f"{name}_order"] = ("element", orders,
                                {"units": "1", "long_name": f"observed order of {name}"})

@@ -46,7 +46,8 @@ def figure_inputs(wildcards):
 
 
 def all_targets():
-    """Everything `snakemake` builds by default: every case, sweep, table, figure, the report."""
+    """Everything `snakemake` builds by default: every case, sweep, table, figure, the
+    validation datasets and figures (VALIDATION_TARGETS, validation.smk), the report."""
     return [
         *(case_path(name) for name in STUDY.cases),
         *expand("results/sweeps/{sweep}.nc", sweep=STUDY.sweeps),
@@ -55,6 +56,7 @@ def all_targets():
         *expand(
             "results/figures/{figure}.{ext}", figure=STUDY.figures, ext=("png", "svg")
         ),
+        *VALIDATION_TARGETS,
         "results/report/report.html",
         "results/report/report.pdf",
     ]

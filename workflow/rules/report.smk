@@ -1,4 +1,5 @@
-# The report: one template rendered to a self-contained HTML file and to PDF (WeasyPrint).
+# The report: one template rendered to a self-contained HTML file and to PDF (WeasyPrint), with
+# its validation chapter from the validation targets (validation.smk).
 
 
 rule report:
@@ -7,6 +8,13 @@ rule report:
         indicators="results/tables/indicators.csv",
         claims="results/tables/claims.json",
         figures=expand("results/figures/{figure}.png", figure=STUDY.figures),
+        validation_opensees=VALIDATION_DATA["opensees"],
+        validation_mesh=VALIDATION_DATA["mesh"],
+        validation_time_step=VALIDATION_DATA["time_step"],
+        validation_balances=VALIDATION_DATA["balances"],
+        validation_figures=expand(
+            "results/validation/{name}.png", name=VALIDATION_FIGURES
+        ),
     output:
         html="results/report/report.html",
         pdf="results/report/report.pdf",
@@ -16,6 +24,7 @@ rule report:
     params:
         study=ek.study_meta(STUDY),
         figures=list(STUDY.figures),
+        validation_figures=list(VALIDATION_FIGURES),
         source=SOURCE["report"],
     script:
         "../scripts/report.py"

@@ -99,3 +99,39 @@ properties:
       title:
         type: string
         default: Kineto-elastodynamic study of the 4-UPS-RPS parallel robot
+      validation:
+        type: object
+        additionalProperties: false
+        description: >
+          sizes of the studies of the report's validation chapter (results/validation/,
+          validation/crosscheck.py); a missing key takes the default of
+          validation.crosscheck.DEFAULTS, stated here
+        properties:
+          element_counts:
+            description: "elements per link of the mesh study (default [1, 2, 4, 8, 16, 32, 64])"
+            type: array
+            minItems: 3
+            uniqueItems: true
+            items: {type: integer, minimum: 1}
+          time_steps:
+            description: "time steps of the time-step study, s (default [2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4])"
+            type: array
+            minItems: 3
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0}
+          opensees:
+            type: object
+            additionalProperties: false
+            properties:
+              poses:
+                description: "poses of the OpenSees cross-check (default all five)"
+                type: array
+                minItems: 1
+                uniqueItems: true
+                items: {enum: [home, quarter, half, three_quarter, general]}
+              radii:
+                description: "link radii of the OpenSees cross-check, m (default [0.002, 0.020])"
+                type: array
+                minItems: 1
+                uniqueItems: true
+                items: {type: number, exclusiveMinimum: 0}

@@ -7,5 +7,9 @@ smk = snakemake  # noqa: F821 (injected by Snakemake)
 
 with logged(smk.log[0]):
     figures = dict(zip(smk.params.figures, smk.input.figures))
+    validation = {name: smk.input[f"validation_{name}"]
+                  for name in ("opensees", "mesh", "time_step", "balances")}
+    validation["figures"] = dict(zip(smk.params.validation_figures,
+                                     smk.input.validation_figures))
     write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
-                 figures, smk.output.html, smk.output.pdf)
+                 figures, smk.output.html, smk.output.pdf, validation=validation)
