@@ -16,23 +16,23 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import argparse  # noqa: E402
-import json  # noqa: E402
-import platform  # noqa: E402
-import shutil  # noqa: E402
-import subprocess  # noqa: E402
-import sys  # noqa: E402
-import tempfile  # noqa: E402
-import time  # noqa: E402
-from pathlib import Path  # noqa: E402
+import argparse
+import json
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
 
-import numpy as np  # noqa: E402
-import scipy  # noqa: E402
+import numpy as np
+import scipy
 
-import elastokin  # noqa: E402
-from elastokin import solver  # noqa: E402
-from elastokin.modal import natural_frequencies  # noqa: E402
-from elastokin.newmark import MatrixStep, Rayleigh, integrate  # noqa: E402
+import elastokin
+from elastokin import solver
+from elastokin.modal import natural_frequencies
+from elastokin.newmark import MatrixStep, Rayleigh, integrate
 
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT / "config" / "reference.yaml"
@@ -82,13 +82,57 @@ def newmark_rate(overrides=(), n_steps=1000, repeat=5) -> float:
 
 
 def modal_time(overrides=(), n_modes=10, repeat=20) -> float:
-    """Seconds for the lowest ``n_modes`` natural frequencies at one pose."""
+    """Seconds for the lowest ``n_modes`` natural frequencies at one pose: assembling the
+    banded M_q, K_q and solving (dense below ``modal.DENSE_LIMIT`` DOF, sparse above), as
+    ``simulate`` does (:func:`elastokin.solver.frequencies_at`)."""
+    _, asm, _ = prepared(overrides, 2)
+    t = np.zeros(1)
+    return median_time(lambda: solver.frequencies_at(asm, [0], n_modes, t), repeat)
+
+
+def dense_modal_time(overrides=(), n_modes=10, repeat=20) -> float:
+    """The same on the plain dense path (the assembled dense matrices, LAPACK ``eigh``)."""
     _, asm, _ = prepared(overrides, 2)
 
     def once():
         M, K = asm.matrices(0)
         natural_frequencies(K.to_dense(), M.to_dense(), n_modes)
     return median_time(once, repeat)
+
+
+_FIRST_RUN = """
+import time
+start = time.perf_counter()
+import numpy as np
+from elastokin import solver
+import elastokin
+case = elastokin.load_case({config!r}, ["trajectory.duration=0.002", "modal.n_instants=2"])
+poses = solver.nominal_motion(case, case.integration.time_step * np.arange(11))
+asm = solver.build_assembler(case, poses, solver.limb_kinematics(case, poses)[0])
+solver.frequencies_at(asm, [0], 10, np.zeros(1))
+u0 = np.zeros(asm.n_dof)
+from elastokin.newmark import integrate
+integrate(lambda k: asm.step(k), 10, case.integration.time_step, u0, u0)
+print(time.perf_counter() - start)
+"""
+
+
+def first_run_times() -> dict:
+    """Wall time of a fresh process that imports elastokin and runs one modal analysis and 10
+    Newmark steps of the reference case: with an empty numba cache (the kernels compile), then
+    with the cache that the first run filled (what every later process pays: importing numba
+    and loading the compiled kernels)."""
+    code = _FIRST_RUN.format(config=str(REFERENCE))
+    out = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        for key in ("first_run_empty_numba_cache_s", "first_run_filled_numba_cache_s"):
+            proc = subprocess.run([sys.executable, "-c", code], env=env, check=False,
+                                  capture_output=True, text=True, cwd=ROOT)
+            if proc.returncode:
+                raise RuntimeError(f"first run failed:\n{proc.stderr}")
+            out[key] = float(proc.stdout.split()[-1])
+    return out
 
 
 def fast_equals_dense(n_steps=200) -> float:
@@ -147,6 +191,7 @@ def main(argv=None) -> int:
     out["newmark_steps_per_s_hermite5"] = newmark_rate()
     out["newmark_steps_per_s_hermite3"] = newmark_rate(["discretization.element=hermite3"])
     out["modal_10_modes_s"] = modal_time()
+    out["modal_10_modes_dense_path_s"] = dense_modal_time()
     out["fast_vs_dense_max_relative_difference"] = fast_equals_dense()
     if not args.no_scaling:
         out["scaling_hermite5"] = scaling("hermite5")
@@ -157,6 +202,7 @@ def main(argv=None) -> int:
         out["opensees"] = f"not run: {exc}"
     else:
         out["opensees"] = benchmark_against_opensees()
+    out.update(first_run_times())
     if args.study:
         out["tiny_study_s"] = study_time("config/tiny.yaml")
         out["full_study_s"] = study_time(None)
@@ -167,6 +213,8 @@ def main(argv=None) -> int:
     rows = [("Newmark steps/s, hermite5, default mesh", out["newmark_steps_per_s_hermite5"], ">= 10000"),
             ("Newmark steps/s, hermite3, default mesh", out["newmark_steps_per_s_hermite3"], ""),
             ("lowest 10 modes at one pose, ms", 1e3 * out["modal_10_modes_s"], "<= 5"),
+            ("  the same on the plain dense path, ms",
+             1e3 * out["modal_10_modes_dense_path_s"], ""),
             ("fast vs dense path, max rel. difference", out["fast_vs_dense_max_relative_difference"], "round-off")]
     for kind in ("hermite5", "hermite3"):
         sc = out.get(f"scaling_{kind}")
@@ -176,6 +224,10 @@ def main(argv=None) -> int:
     if isinstance(out["opensees"], dict):
         for key, value in out["opensees"].items():
             rows.append((f"OpenSees: {key}", value, ""))
+    rows.append(("first run in a fresh process, empty numba cache, s",
+                 out["first_run_empty_numba_cache_s"], ""))
+    rows.append(("first run in a fresh process, numba cache filled, s",
+                 out["first_run_filled_numba_cache_s"], ""))
     for key in ("tiny_study_s", "full_study_s"):
         if key in out:
             rows.append((key.replace("_", " "), out[key], "<= 60" if key == "full_study_s" else ""))

@@ -35,7 +35,7 @@ def assembler_at_pose(overrides=(), position=(0.95, -0.15, 0.0)):
 @pytest.mark.parametrize("position", [(0.95, -0.15, 0.0), (0.92, -0.12, 0.0)])
 def test_link_forces_balance_the_platform_weight(element, position):
     case, kin, asm = assembler_at_pose([f"discretization.element={element}"], position)
-    M, K = asm.matrices(0)
+    _, K = asm.matrices(0)
     q = K.solve(asm.load(0))
     clamp, tip = asm.link_end_forces(q, 0)
     m, g = case.mechanism.platform.mass, case.mechanism.gravity
@@ -103,7 +103,7 @@ def test_heavier_platform_lowers_every_frequency():
 
 def test_rigid_actuator_forces_hold_the_platform():
     # at a constant pose the actuator and constraint forces balance the platform weight alone
-    case, kin, asm = assembler_at_pose()
+    case, kin, _ = assembler_at_pose()
     poses = solver.nominal_motion(case, np.array([0.0]))
     f, lam = solver.rigid_actuator_forces(case, poses, kin)
     e, arm = kin.direction[0], kin.arm[0]

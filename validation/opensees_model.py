@@ -67,6 +67,7 @@ __all__ = [
     "ConstrainedSystem",
     "OpenSeesRobot",
     "PoseStructure",
+    "benchmark_against_opensees",
     "case_at_pose",
     "case_with_pose",
     "elastokin_at_pose",
@@ -702,6 +703,103 @@ def main(fine: int = 32) -> None:
                   f"max |Δ|/peak  Δp {_rel(h_os[:, :3], h_ek[:, :3]):.1e}  "
                   f"Δθ {_rel(h_os[:, 3:], h_ek[:, 3:]):.1e}  (peak |Δp| "
                   f"{np.abs(h_ek[:, :3]).max():.3e} m)")
+
+
+def benchmark_against_opensees(*, n_steps: int = 1000, n_modes: int = 6, repeat: int = 5,
+                               radius: float = 0.020, n_elements: int = 4) -> dict:
+    """Timings of elastokin and OpenSeesPy on the same fixed-pose analyses, measured in this run.
+
+    The structure is the reference case frozen at the circle's home pose (:func:`case_at_pose`),
+    ``n_elements`` per link, BLAS on one thread.
+
+    * Transient: ``n_steps`` Newmark steps (the case's β, γ and time step) from rest under a
+      sudden platform load, with the case's Rayleigh damping (ratios at the first two
+      frequencies). OpenSees (:meth:`OpenSeesRobot.step_response`: builds its model, then
+      factors K̂ once, ``-factorOnce``); elastokin builds its assembler along the
+      ``n_steps + 1`` instants and re-evaluates, assembles and factors its matrices at every
+      step (the :class:`~elastokin.assembly.KedStep` path of ``simulate``).
+    * Modal: the lowest ``n_modes`` frequencies, each program from the case's raw data
+      (OpenSees: model, assembly, constraint elimination, dense ``eigh``,
+      :meth:`OpenSeesRobot.frequencies`; elastokin: kinematics, assembler,
+      :func:`elastokin.solver.frequencies_at`).
+
+    elastokin runs with ``hermite3``, the discretization OpenSees has (the results agree to
+    round-off, reported as a check), and with the paper's ``hermite5``.
+
+    Returns
+    -------
+    dict
+        Seconds (medians of ``repeat`` runs), ``*_speedup`` = OpenSees time / elastokin time
+        (> 1: elastokin is faster), and the largest relative differences of the hermite3
+        results from OpenSees'.
+    """
+    import time as clock
+
+    from elastokin import solver
+    from elastokin.newmark import Rayleigh, integrate
+
+    def median_time(fn) -> float:
+        fn()                                        # warm up: imports, caches, compiled code
+        times = []
+        for _ in range(repeat):
+            start = clock.perf_counter()
+            fn()
+            times.append(clock.perf_counter() - start)
+        return float(np.median(times))
+
+    force = np.array([200.0, -150.0, -400.0, 20.0, -10.0, 15.0])
+    cases = {kind: case_at_pose(0.0, radius, kind, n_elements) for kind in ("hermite3",
+                                                                              "hermite5")}
+    integ = cases["hermite3"].integration
+    dt = integ.time_step
+    out, results = {}, {}
+    with single_threaded_blas():
+        robot = OpenSeesRobot(pose_structure(cases["hermite3"]), n_elements)
+        a, b = solver.rayleigh_coefficients(cases["hermite3"].damping.ratios,
+                                            robot.frequencies(2))
+
+        def opensees_transient():
+            results["opensees_transient"] = robot.step_response(
+                force, dt, n_steps, beta=integ.beta, gamma=integ.gamma, rayleigh=(a, b))
+
+        def opensees_modal():
+            structure = pose_structure(cases["hermite3"])
+            results["opensees_modal"] = OpenSeesRobot(structure, n_elements).frequencies(n_modes)
+
+        def elastokin_transient(kind):
+            case = cases[kind]
+            time = dt * np.arange(n_steps + 1)
+            poses = solver.nominal_motion(case, time)
+            asm = solver.build_assembler(case, poses, solver.limb_kinematics(case, poses)[0])
+            load, zero = np.zeros(asm.n_dof), np.zeros(asm.n_dof)
+            load[:6] = force
+            damping = Rayleigh(a, b)
+            history = integrate(lambda k: asm.step(k, damping, load), n_steps, dt, zero, zero,
+                                beta=integ.beta, gamma=integ.gamma, a0_initial=zero)
+            results[f"{kind}_transient"] = history.displacement[:, :6]
+
+        def elastokin_modal(kind):
+            case = cases[kind]
+            time = np.array([0.0])
+            poses = solver.nominal_motion(case, time)
+            asm = solver.build_assembler(case, poses, solver.limb_kinematics(case, poses)[0])
+            results[f"{kind}_modal"] = solver.frequencies_at(asm, [0], n_modes, time)[0]
+
+        out["opensees_transient_s"] = median_time(opensees_transient)
+        out["opensees_modal_s"] = median_time(opensees_modal)
+        for kind in cases:
+            out[f"elastokin_{kind}_transient_s"] = median_time(
+                lambda kind=kind: elastokin_transient(kind))
+            out[f"elastokin_{kind}_modal_s"] = median_time(lambda kind=kind: elastokin_modal(kind))
+    for kind in cases:
+        out[f"transient_speedup_{kind}"] = (out["opensees_transient_s"]
+                                            / out[f"elastokin_{kind}_transient_s"])
+        out[f"modal_speedup_{kind}"] = out["opensees_modal_s"] / out[f"elastokin_{kind}_modal_s"]
+    out["transient_max_relative_difference_hermite3"] = _rel(results["hermite3_transient"],
+                                                             results["opensees_transient"])
+    out["modal_max_relative_difference_hermite3"] = _rel(results["hermite3_modal"],
+                                                         results["opensees_modal"])
+    return out
 
 
 if __name__ == "__main__":

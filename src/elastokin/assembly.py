@@ -7,26 +7,43 @@ u_S = Δp + Δθ × (S_m − p)). The system coordinates are
 
     h_q = [h_0, x_1, …, x_n],   h_0 = (Δp, Δθ) the platform's small displacement (fixed frame),
 
-with x_m the free DOF of link m in its local frame. The matrices have the block-arrow shape of
+with x_m the free DOF of link m in its local frame, ordered field by field (torsion, bending v,
+bending w, axial: :data:`FIELD_ORDER`; node by node within a field). The fields of a straight
+link do not couple, so in this order a link's block is block diagonal by field and banded with a
+half-bandwidth of 2 × (the field's DOF per node) − 1: 5 for ``hermite5``, 3 for ``hermite3``
+(node by node it would be 17 and 11). The matrices have the block-arrow shape of
 :mod:`elastokin.arrow`.
 
 All elements of a link have the same length L_e = (L_m − l_o) / n_e, so the assembled link
 matrices are a diagonal scaling of reference matrices assembled once (see
 :func:`elastokin.elements.scale_factors`): per step only the scale vectors, the tip transfer
 matrices T_m and the loads change, and everything is batched over the limbs.
+
+The scale factors are monomials in the element length, t_i = c_i L_e^(d_i + 1/2) and
+s_i = c'_i L_e^(d_i − p_f/2), so every block of a link's matrices is a short sum
+Σ_p L_e^p B_p over a handful of powers p (5 for the stiffness and 5 for the mass of
+``hermite5``). The blocks that the solver needs (the free DOF as a band, their coupling to the
+tip, the tip block) are stacked once for all powers, and c_M M_q + c_K K_q at any instant is one
+small matrix product, weights (n_l, P) @ stack (P, ·) (:meth:`SystemAssembler.combined`),
+returned as a :class:`~elastokin.arrow.BandedArrow` for the banded solver.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property, lru_cache
 
 import numpy as np
 
 from . import elements
-from .arrow import ArrowMatrix
+from .arrow import ArrowMatrix, BandedArrow, half_bandwidth, lower_band
 from .elements import BeamProperties
 
 _STRAINS = {"axial_strain": 1, "curvature_v": 2, "curvature_w": 2, "twist_rate": 1}
+
+#: Link vectors up to this size are multiplied by the dense reference matrices in the products
+#: batched over all instants, longer ones by their sparse form.
+_DENSE_PRODUCT_LIMIT = 160
 
 
 @dataclass(frozen=True, eq=False)
@@ -34,8 +51,9 @@ class LinkModel:
     """Reference matrices and DOF bookkeeping of one link of ``n_elements`` equal elements.
 
     The full link vector ζ is node-major (node 0 at the cylinder exit, node n_e at the spherical
-    joint), with the element's node-DOF order. ``free`` are the indices that stay unknowns,
-    ``tip`` the three displacement DOF at the spherical joint (tied to the platform).
+    joint), with the element's node-DOF order. ``free`` are the indices that stay unknowns, in
+    field-major order (:func:`field_major`), ``tip`` the three displacement DOF at the
+    spherical joint (tied to the platform).
     """
 
     kind: str
@@ -59,10 +77,47 @@ class LinkModel:
         """A per-node-DOF array (..., dpn) repeated over the link's nodes: (..., N)."""
         return np.tile(per_node, self.n_elements + 1)
 
+    @cached_property
+    def tables(self) -> SolverTables:
+        """The link's reference data for the solver kernels (built once per link model)."""
+        return solver_tables(self)
 
+    @cached_property
+    def sparse(self) -> dict:
+        """M̂ ("M"), K̂ ("K") and the strain recovery matrices (by quantity) as
+        ``scipy.sparse`` arrays, for products batched over many instants."""
+        import scipy.sparse
+
+        out = {"M": scipy.sparse.csr_array(self.M_hat), "K": scipy.sparse.csr_array(self.K_hat)}
+        out.update({q: scipy.sparse.csr_array(B) for q, B in self.recovery.items()})
+        return out
+
+
+#: The order of the fields in a link's free DOF: torsion, which does not couple to the platform
+#: (the spherical joint carries no torque), first; then the bending fields, whose last element
+#: couples; the axial field, whose last free DOF couples, last. The rows that couple to the
+#: platform then all lie in the last ~half of the block, and the Schur complement's forward
+#: substitution starts there.
+FIELD_ORDER: tuple[str, ...] = ("torsion", "bending_v", "bending_w", "axial")
+
+
+def field_major(kind: str, indices: np.ndarray) -> np.ndarray:
+    """Link-vector ``indices`` reordered field by field (in the order of :data:`FIELD_ORDER`),
+    keeping their order within a field."""
+    lay = elements.layout(kind)
+    rank = np.array([FIELD_ORDER.index(f) for f in lay.field])
+    indices = np.asarray(indices)
+    return indices[np.lexsort((indices, rank[indices % lay.dofs_per_node]))]
+
+
+@lru_cache(maxsize=32)
 def link_model(kind: str, n_elements: int, props: BeamProperties,
                stations_per_element: int = 2) -> LinkModel:
-    """Assemble the reference matrices of a link and its constraint bookkeeping."""
+    """Assemble the reference matrices of a link and its constraint bookkeeping.
+
+    Cached: the same arguments return the same (immutable, read-only arrays) model, so that
+    its :attr:`LinkModel.tables` are built once per process.
+    """
     lay = elements.layout(kind)
     dpn = lay.dofs_per_node
     n_nodes = n_elements + 1
@@ -79,7 +134,7 @@ def link_model(kind: str, n_elements: int, props: BeamProperties,
     tip = n_elements * dpn + disp
     tip_zero = n_elements * dpn + curv                      # no moment, no torque at S_m
     fixed = np.concatenate([clamped, tip, tip_zero])
-    free = np.setdiff1d(np.arange(N), fixed)
+    free = field_major(kind, np.setdiff1d(np.arange(N), fixed))
 
     xi = np.linspace(0.0, 1.0, stations_per_element + 1)
     rows = elements.strain_recovery(kind, xi)
@@ -92,13 +147,18 @@ def link_model(kind: str, n_elements: int, props: BeamProperties,
             k = stations_per_element + (1 if e == n_elements - 1 else 0)
             B[e * stations_per_element: e * stations_per_element + k,
               e * dpn:(e + 2) * dpn] = rows[quantity][:k]
-        recovery[quantity] = B
+        recovery[quantity] = _read_only(B)
     return LinkModel(
         kind=kind, n_elements=n_elements, props=props, dofs_per_node=dpn,
-        M_hat=M_hat, K_hat=K_hat, free=free, tip=tip,
-        node_fraction=np.linspace(0.0, 1.0, n_nodes),
-        station_fraction=np.linspace(0.0, 1.0, n_st), recovery=recovery,
+        M_hat=_read_only(M_hat), K_hat=_read_only(K_hat), free=_read_only(free),
+        tip=_read_only(np.array(tip)), node_fraction=_read_only(np.linspace(0.0, 1.0, n_nodes)),
+        station_fraction=_read_only(np.linspace(0.0, 1.0, n_st)), recovery=recovery,
     )
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a
 
 
 def local_frames(direction: np.ndarray) -> np.ndarray:
@@ -202,19 +262,110 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     return StructureHistory(Le, frames, transfer, link_load, M0, Q0)
 
 
+def length_monomials(link: LinkModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(c_t, e_t, c_s, e_s), each (N,): the link's scale vectors of
+    :func:`elastokin.elements.scale_factors` as monomials in the element length,
+    t_i = c_t,i L_e^e_t,i and s_i = c_s,i L_e^e_s,i.
+
+    From t_i = √(m_f L) L^d(i) and s_i = √(k_f) L^(d(i) − p_f/2), p_f = 2 q_f − 1 with q_f the
+    derivative order of the field's strain.
+    """
+    lay = elements.layout(link.kind)
+    dpn = lay.dofs_per_node
+    strain_order = {field: q for field, q in elements.STRAIN_MEASURES.values()}
+    d = np.asarray(lay.derivative_order, float)
+    p = np.array([2 * strain_order[f] - 1 for f in lay.field], float)
+    c_t, c_s = elements.scale_factors(link.kind, link.props, 1.0)
+    return (link.tiled(c_t[:dpn]), link.tiled(d + 0.5), link.tiled(c_s[:dpn]),
+            link.tiled(d - p / 2))
+
+
+def _power_stack(A_hat, c, e, free, tip, w) -> tuple[np.ndarray, np.ndarray]:
+    """(powers (P,), stack (P, n_cols)): the blocks of diag(c L^e) Â diag(c L^e) as
+    Σ_p L^p B_p, each row B_p flattened as [free-free lower band (n_f, w + 1), free-tip
+    (n_f, 3), tip-tip (3, 3)]."""
+    exponent = e[:, None] + e[None, :]
+    scaled = c[:, None] * A_hat * c[None, :]
+    powers = np.unique(exponent[A_hat != 0])
+
+    def flat(A):
+        return np.concatenate([lower_band(A[np.ix_(free, free)], w).ravel(),
+                               A[np.ix_(free, tip)].ravel(), A[np.ix_(tip, tip)].ravel()])
+
+    values, exponents = flat(scaled), flat(exponent)
+    return powers, np.where(exponents == powers[:, None], values, 0.0)
+
+
+@dataclass(frozen=True, eq=False)
+class SolverTables:
+    """What the solver needs of a link, independent of the instant (see :func:`solver_tables`).
+
+    Dense blocks (free-free, free-tip, tip-tip) of M̂ and K̂ for
+    :meth:`SystemAssembler.matrices`; the power stack for :meth:`SystemAssembler.combined`:
+    ``stack`` (P, n_f (w + 1) + 3 n_f + 9), rows of the stiffness powers first, then of the
+    mass powers (``is_mass``), ``powers`` (P,) their exponents of L_e, ``w`` the half-bandwidth
+    of a link's free block; for :func:`elastokin.kernels.link_products`: the field-major
+    ``order`` of the link vector, M̂ and K̂ in that order in band storage, the positions of the
+    free and tip DOF in it.
+    """
+
+    M_blocks: tuple
+    K_blocks: tuple
+    w: int
+    powers: np.ndarray
+    is_mass: np.ndarray
+    stack: np.ndarray
+    order: np.ndarray
+    M_band: np.ndarray
+    K_band: np.ndarray
+    free_position: np.ndarray
+    tip_position: np.ndarray
+
+
+def solver_tables(link: LinkModel) -> SolverTables:
+    """Build the :class:`SolverTables` of a link (prefer the cached :attr:`LinkModel.tables`)."""
+    f, c = link.free, link.tip
+    M_blocks = (link.M_hat[np.ix_(f, f)], link.M_hat[np.ix_(f, c)], link.M_hat[np.ix_(c, c)])
+    K_blocks = (link.K_hat[np.ix_(f, f)], link.K_hat[np.ix_(f, c)], link.K_hat[np.ix_(c, c)])
+
+    # c_M M_q + c_K K_q as one product: weights (n_l, P) @ stack (P, n_cols), the weights
+    # being c_K L_e^p over the stiffness powers and c_M L_e^p over the mass powers
+    c_t, e_t, c_s, e_s = length_monomials(link)
+    w = max(half_bandwidth(M_blocks[0]), half_bandwidth(K_blocks[0]))
+    p_K, stack_K = _power_stack(link.K_hat, c_s, e_s, f, c, w)
+    p_M, stack_M = _power_stack(link.M_hat, c_t, e_t, f, c, w)
+
+    # the products kernel holds a link vector in field-major order (narrow bands)
+    order = field_major(link.kind, np.arange(link.n_dof)).astype(np.int64)
+    position = np.argsort(order)
+    M_o, K_o = link.M_hat[np.ix_(order, order)], link.K_hat[np.ix_(order, order)]
+    w_o = max(half_bandwidth(M_o), half_bandwidth(K_o))
+    return SolverTables(
+        M_blocks=M_blocks, K_blocks=K_blocks, w=w, powers=np.concatenate([p_K, p_M]),
+        is_mass=np.concatenate([np.zeros(p_K.size), np.ones(p_M.size)]),
+        stack=np.concatenate([stack_K, stack_M]), order=order,
+        M_band=lower_band(M_o, w_o), K_band=lower_band(K_o, w_o),
+        free_position=position[f].astype(np.int64), tip_position=position[c].astype(np.int64))
+
+
 class SystemAssembler:
-    """Builds M_q, K_q (as :class:`ArrowMatrix`) and Q_q at any instant of a structure history."""
+    """Builds M_q, K_q (as :class:`ArrowMatrix` or :class:`BandedArrow`) and Q_q at any instant
+    of a structure history."""
 
     def __init__(self, link: LinkModel, structure: StructureHistory):
         self.link = link
         self.structure = structure
-        f, c = link.free, link.tip
-        self._M = (link.M_hat[np.ix_(f, f)], link.M_hat[np.ix_(f, c)], link.M_hat[np.ix_(c, c)])
-        self._K = (link.K_hat[np.ix_(f, f)], link.K_hat[np.ix_(f, c)], link.K_hat[np.ix_(c, c)])
+        self._tables = link.tables
+        self._M, self._K = self._tables.M_blocks, self._tables.K_blocks
         # the scale vectors of every instant at once (they depend on the element length only)
         t, s = elements.scale_factors(link.kind, link.props, structure.element_length)
         dpn = link.dofs_per_node
         self._t, self._s = link.tiled(t[..., :dpn]), link.tiled(s[..., :dpn])
+        # and the powers of the element length that weight the stacked reference blocks
+        self._length_powers = structure.element_length[..., None] ** self._tables.powers
+        # contiguous arrays for the kernels
+        self._transfer = np.ascontiguousarray(structure.transfer, dtype=float)
+        self._platform_mass = np.ascontiguousarray(structure.platform_mass, dtype=float)
 
     @property
     def n_dof(self) -> int:
@@ -243,15 +394,45 @@ class SystemAssembler:
         K = self._arrow(self._K, s, T, np.zeros((6, 6)))
         return M, K
 
+    def combined(self, k: int, c_mass: float, c_stiffness: float) -> BandedArrow:
+        """c_mass M_q + c_stiffness K_q at instant k, with banded bodies, from one product of
+        the length powers with the stacked reference blocks (see the module notes)."""
+        from . import kernels
+
+        tables = self._tables
+        weights = self._length_powers[k] * (c_stiffness + (c_mass - c_stiffness) * tables.is_mass)
+        head, coupling, band = kernels.tip_blocks_to_arrow(
+            weights @ tables.stack, self.link.free.size, tables.w, self._transfer[k],
+            c_mass * self._platform_mass[k])
+        return BandedArrow(head, coupling, band)
+
+    def banded_matrices(self, k: int) -> tuple[BandedArrow, BandedArrow]:
+        """(M_q, K_q) at instant k with banded bodies (for the banded solver and the sparse
+        modal analysis); the same matrices as :meth:`matrices`."""
+        return self.combined(k, 1.0, 0.0), self.combined(k, 0.0, 1.0)
+
+    def _through(self, which: str, X: np.ndarray) -> np.ndarray:
+        """The link's matrix ``which`` (M̂ "M", K̂ "K" or a strain recovery matrix by quantity)
+        applied over the last axis of X (..., N): (..., rows). Dense BLAS for short links
+        (faster up to N ≈ 200, measured), its sparse form (:attr:`LinkModel.sparse`, linear in
+        N) for longer ones."""
+        link = self.link
+        if link.n_dof <= _DENSE_PRODUCT_LIMIT:
+            A = {"M": link.M_hat, "K": link.K_hat}.get(which)
+            return X @ (link.recovery[which] if A is None else A).T
+        A = link.sparse[which]
+        flat = X.reshape(-1, X.shape[-1])
+        return (A @ flat.T).T.reshape(*X.shape[:-1], A.shape[0])
+
     def loads(self) -> np.ndarray:
         """Q_q at every instant, (n_t, n_dof), batched (see :meth:`load`)."""
         g = self.structure.link_load_field
-        F = self._t * ((self._t * g) @ self.link.M_hat.T)
+        F = self._t * self._through("M", self._t * g)
         T = self.structure.transfer
         Q0 = self.structure.platform_load + np.einsum("tkai,tka->ti", T, F[:, :, self.link.tip])
         return np.concatenate([Q0, F[:, :, self.link.free].reshape(len(F), -1)], axis=1)
 
-    def step(self, k: int, damping=None, load: np.ndarray | None = None) -> "KedStep":
+    def step(self, k: int, damping=None, load: np.ndarray | None = None) -> KedStep:
         """The system at instant k for :func:`elastokin.newmark.integrate`, with Rayleigh
         ``damping`` (or None) folded in and the matrices never formed beyond the blocks."""
         return KedStep(self, k, damping, self.load(k) if load is None else load)
@@ -266,7 +447,7 @@ class SystemAssembler:
         """Full-link consistent loads (n_l, N) at instant k: gravity and the rigid-body inertia
         load of paper (6), F_3 = −M_e δ̈_r, in the local frames."""
         t = self.scales(k)[0] if mass_scale is None else mass_scale
-        return t * np.einsum("ij,kj->ki", self.link.M_hat, t * self.structure.link_load_field[k])
+        return t * self._through("M", t * self.structure.link_load_field[k])
 
     def load(self, k: int, mass_scale: np.ndarray | None = None) -> np.ndarray:
         """Q_q at instant k: the links' consistent loads (:meth:`link_loads`), the loads at the
@@ -285,9 +466,8 @@ class SystemAssembler:
         A = Gᵀ A_link G with ζ = G q (:meth:`link_dofs`), plus the platform's own mass.
         """
         scale = (self._t if which == "M" else self._s)[k]
-        hat = self.link.M_hat if which == "M" else self.link.K_hat
         zeta = self.link_dofs(q, k)
-        y = scale * ((scale * zeta) @ hat.T)
+        y = scale * self._through("M" if which == "M" else "K", scale * zeta)
         head = np.einsum("tkaj,tka->tj", self.structure.transfer[k], y[:, :, self.link.tip])
         if which == "M":
             head = head + np.einsum("tij,tj->ti", self.structure.platform_mass[k], q[:, :6])
@@ -323,49 +503,37 @@ class SystemAssembler:
         out = {}
         for quantity, order in _STRAINS.items():
             scaled = zeta * Le ** (d - order)
-            out[quantity] = np.einsum("sj,tkj->tks", self.link.recovery[quantity], scaled)
+            out[quantity] = self._through(quantity, scaled)
         return out
 
 
 class KedStep:
     """The KED system at one instant in the :class:`~elastokin.newmark.StepSystem` protocol.
 
-    ``effective`` builds c_M M + c_C C + c_K K as one :class:`ArrowMatrix` directly from the
-    scaled reference blocks; ``apply`` multiplies through the links (ζ = G q, y = Gᵀ A ζ)
-    without forming a matrix.
+    ``effective`` builds c_M M + c_C C + c_K K as one :class:`BandedArrow` from the stacked
+    reference blocks (:meth:`SystemAssembler.combined`), which the banded kernels factor and
+    solve; ``apply`` multiplies through the links (ζ = G q, y = Gᵀ A ζ) without forming a
+    matrix, in one kernel call (:func:`elastokin.kernels.link_products`).
     """
 
     def __init__(self, assembler: SystemAssembler, k: int, damping, load: np.ndarray):
         self.asm, self.k, self.load = assembler, k, load
         self.a, self.b = (0.0, 0.0) if damping is None else (damping.a, damping.b)
 
-    def effective(self, c_mass: float, c_damping: float, c_stiffness: float) -> ArrowMatrix:
-        asm, k = self.asm, self.k
-        f, c = asm.link.free, asm.link.tip
-        alpha = np.sqrt(c_stiffness + c_damping * self.b)
-        beta = np.sqrt(c_mass + c_damping * self.a)
-        s, t = alpha * asm._s[k], beta * asm._t[k]
-        sf, sc, tf, tc = s[:, f], s[:, c], t[:, f], t[:, c]
-        (Mff, Mfc, Mcc), (Kff, Kfc, Kcc) = asm._M, asm._K
-        body = sf[:, :, None] * Kff * sf[:, None, :] + tf[:, :, None] * Mff * tf[:, None, :]
-        T = asm.structure.transfer[k]
-        coupling = (sf[:, :, None] * Kfc * sc[:, None, :]
-                    + tf[:, :, None] * Mfc * tc[:, None, :]) @ T
-        tip = sc[:, :, None] * Kcc * sc[:, None, :] + tc[:, :, None] * Mcc * tc[:, None, :]
-        head = beta**2 * asm.structure.platform_mass[k] + np.einsum("kai,kab,kbj->ij", T, tip, T)
-        return ArrowMatrix(head, coupling, body)
+    def effective(self, c_mass: float, c_damping: float, c_stiffness: float) -> BandedArrow:
+        return self.asm.combined(self.k, c_mass + c_damping * self.a,
+                                 c_stiffness + c_damping * self.b)
 
     def apply(self, x_mass, x_damping, x_stiffness) -> np.ndarray:
-        zero = np.zeros_like(self.load)
-        xm = zero if x_mass is None else x_mass
-        xk = zero if x_stiffness is None else x_stiffness
-        if x_damping is not None:
-            xm, xk = xm + self.a * x_damping, xk + self.b * x_damping
+        from . import kernels
+
+        zero = np.zeros(self.load.size)
+        xm = zero if x_mass is None else np.ascontiguousarray(x_mass, dtype=float)
+        xd = zero if x_damping is None else np.ascontiguousarray(x_damping, dtype=float)
+        xk = zero if x_stiffness is None else np.ascontiguousarray(x_stiffness, dtype=float)
         asm, k = self.asm, self.k
-        t, s = asm._t[k], asm._s[k]
-        zeta = asm.link_dofs(np.stack([xm, xk]), np.array([k, k]))
-        y = t * ((t * zeta[0]) @ asm.link.M_hat.T) + s * ((s * zeta[1]) @ asm.link.K_hat.T)
-        T = asm.structure.transfer[k]
-        head = np.einsum("kaj,ka->j", T, y[:, asm.link.tip]) \
-            + asm.structure.platform_mass[k] @ xm[:6]
-        return np.concatenate([head, y[:, asm.link.free].ravel()])
+        tables = asm._tables
+        return kernels.link_products(asm._t[k], asm._s[k], tables.order, tables.M_band,
+                                     tables.K_band, tables.free_position, tables.tip_position,
+                                     asm._transfer[k], asm._platform_mass[k], xm, xd, xk,
+                                     self.a, self.b)

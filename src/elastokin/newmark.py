@@ -22,12 +22,14 @@ conserves the energy of an undamped, unforced constant system.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, Protocol
+from typing import Protocol
 
 import numpy as np
 
 from .arrow import solve
+
 
 @dataclass(frozen=True)
 class Rayleigh:
@@ -153,12 +155,14 @@ def integrate(system: SystemAtStep, n_steps: int, dt: float, u0, v0, *, beta: fl
     U = np.empty((n_steps + 1, u.size))
     V, A = np.empty_like(U), np.empty_like(U)
     U[0], V[0], A[0] = u, v, a
+    dt_old, dt_new = dt * (1 - gamma), dt * gamma
     for k in range(1, n_steps + 1):
         step = _step(system, k)
-        rhs = step.load + step.apply(c0 * u + c2 * v + c3 * a, c1 * u + c4 * v + c5 * a, None)
+        inertia = c2 * v + c3 * a                     # a_2 u̇_n + a_3 ü_n
+        rhs = step.load + step.apply(c0 * u + inertia, c1 * u + c4 * v + c5 * a, None)
         u_new = solve(step.effective(c0, c1, 1.0), rhs)
-        a_new = c0 * (u_new - u) - c2 * v - c3 * a
-        v = v + dt * ((1 - gamma) * a + gamma * a_new)
+        a_new = c0 * (u_new - u) - inertia
+        v = v + (dt_old * a + dt_new * a_new)
         u, a = u_new, a_new
         U[k], V[k], A[k] = u, v, a
         if progress is not None:
@@ -198,10 +202,10 @@ def energy_balance(result: NewmarkResult, load: np.ndarray, mass_product: Callab
         CV = np.zeros_like(V)
     else:
         CV = damping(V)
-    dot = lambda X, Y: np.einsum("ti,ti->t", X, Y)            # noqa: E731
+    dot = lambda X, Y: np.einsum("ti,ti->t", X, Y)
     kinetic, strain = 0.5 * dot(V, MV), 0.5 * dot(U, KU)
     dU = np.diff(U, axis=0)
-    trapezoid = lambda F: np.concatenate([[0.0], np.cumsum(dot(dU, (F[1:] + F[:-1]) / 2))])  # noqa
+    trapezoid = lambda F: np.concatenate([[0.0], np.cumsum(dot(dU, (F[1:] + F[:-1]) / 2))])
     external, dissipated = trapezoid(load), trapezoid(CV)
     energy = kinetic + strain
     # step k-1 → k, midpoint in the state: the old state seen by the new matrices and the new

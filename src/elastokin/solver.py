@@ -7,9 +7,9 @@ into a self-describing xarray dataset.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import warnings
-from typing import Callable
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -89,9 +89,8 @@ def frequencies_at(assembler: SystemAssembler, instants, n_modes: int, time) -> 
     """Lowest natural frequencies (len(instants), n_modes), Hz, at the given instant indices."""
     out = np.empty((len(instants), n_modes))
     for i, k in enumerate(instants):
-        M, K = assembler.matrices(k)
-        out[i] = natural_frequencies(K.to_dense(), M.to_dense(), n_modes,
-                                     where=f"t = {time[k]:.4g} s")
+        M, K = assembler.banded_matrices(k)
+        out[i] = natural_frequencies(K, M, n_modes, where=f"t = {time[k]:.4g} s")
     return out
 
 
@@ -169,7 +168,7 @@ def quasi_static_start(case: Case, n_dof: int, delta: float = 1e-4):
     times = np.array([0.0, delta, 2 * delta])
     poses = nominal_motion(case, times)
     assembler = build_assembler(case, poses, limb_kinematics(case, poses)[0])
-    u = np.array([solve(assembler.matrices(i)[1], assembler.load(i)) for i in range(3)])
+    u = np.array([solve(assembler.banded_matrices(i)[1], assembler.load(i)) for i in range(3)])
     v0 = (-3 * u[0] + 4 * u[1] - u[2]) / (2 * delta)
     a0 = (u[0] - 2 * u[1] + u[2]) / delta**2
     return u[0], v0, a0
