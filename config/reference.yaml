@@ -74,10 +74,18 @@ trajectory:
 
 discretization:
   element: hermite5         # hermite5 (18-DOF, with curvature DOF) | hermite3 (12-DOF)
+  # 4 elements: the mesh study (results/validation/mesh_convergence.nc) puts the first natural
+  # frequency at ~1e-12 of its converged value (observed order 8), the peak stress within 5e-6
+  # of 32 elements (order 1, the axial strain of the linear u field) and the platform
+  # displacement exact on every mesh; hermite3 would need 32 elements for 1e-6 in f1.
   elements_per_link: 4
   stations_per_element: 2   # stress stations: element ends and (k - 1) interior points
 
 integration:
+  # 0.2 ms: at least 40 steps per period of the first mode along the path (f1 <= 115 Hz), so
+  # average acceleration's period error (w dt)^2/12 stays below 0.2 %; halving it changes the
+  # displacement-error history by ~1e-6 of its peak and the peaks (quasi-static) not at all
+  # (results/validation/time_step_convergence.nc).
   time_step: 2.0e-4         # s
   beta: 0.25                # Newmark beta (average acceleration)
   gamma: 0.5                # Newmark gamma
