@@ -174,7 +174,7 @@ def study_time(configfile: str | None) -> float:
         cmd = [shutil.which("snakemake") or "snakemake", "--cores", "2", "-d", tmp, "-s",
                str(ROOT / "Snakefile"), "--quiet"]
         if configfile:
-            cmd += ["--configfile", str(ROOT / configfile)]
+            cmd += ["--configfile", str(ROOT / configfile), "--replace-workflow-config"]
         start = time.perf_counter()
         subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
         return time.perf_counter() - start

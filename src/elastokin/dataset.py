@@ -8,7 +8,6 @@ file can be traced to what produced it.
 from __future__ import annotations
 
 import os
-import tempfile
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -16,6 +15,7 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
+from .atomic import atomic_write
 from .config import Case
 from .solver import CaseResult
 
@@ -149,20 +149,7 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
 
 def write_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     """Write ``ds`` to netCDF at ``path`` atomically: a crash never leaves a partial file there."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        umask = os.umask(0)              # mkstemp makes the file private; give it the usual mode
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"))
 
 
 def read_dataset(path: str | os.PathLike) -> xr.Dataset:

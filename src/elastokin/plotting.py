@@ -15,11 +15,11 @@ or bar groups has a legend. :func:`draw_figure` draws one figure and writes it a
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from .atomic import atomic_write
 from .study import ERROR_QUANTITIES, Figure, read_table, si_scale
 
 _QUANTITY_LABEL = {"displacement_error": "displacement error", "velocity_error": "velocity error",
@@ -302,20 +302,7 @@ KINDS = {"errors_time": errors_time, "stress_time": stress_time,
 
 def _save(fig, path: Path, **kw) -> Path:
     """Save atomically (a crash never leaves a partial image)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, **kw)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return atomic_write(path, lambda tmp: fig.savefig(tmp, **kw))
 
 
 def draw_figure(spec: Figure | dict, sweep, table, png, svg=None, dpi: int = 150):

@@ -14,11 +14,11 @@ import base64
 import json
 import math
 import os
-import tempfile
 from datetime import datetime, timezone
 from importlib import resources
 from pathlib import Path
 
+from .atomic import atomic_write
 from .study import ERROR_QUANTITIES, format_quantity, read_table, si_scale, source_digest, versions
 
 TEMPLATE = "report.html.j2"
@@ -452,23 +452,6 @@ def render_html(context: dict, template: str | Path | None = None) -> str:
     return env.from_string(text).render(**context)
 
 
-def _atomic_write(path: Path, write) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        write(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
 def write_pdf(html: str, path) -> Path:
     """Render ``html`` to a PDF with WeasyPrint."""
     import logging
@@ -477,7 +460,7 @@ def write_pdf(html: str, path) -> Path:
 
     logging.getLogger("weasyprint").setLevel(logging.ERROR)
     logging.getLogger("fontTools").setLevel(logging.ERROR)
-    return _atomic_write(path, lambda tmp: weasyprint.HTML(string=html).write_pdf(tmp))
+    return atomic_write(path, lambda tmp: weasyprint.HTML(string=html).write_pdf(tmp))
 
 
 def write_report(meta: dict, base_case, table, claims, figures: dict, html_path, pdf_path=None,
@@ -506,7 +489,7 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
     claims = [c if isinstance(c, dict) else c.as_dict() for c in claims]
     html = render_html(build_context(meta, base_case, table, claims, figures, validation),
                        template)
-    out = {"html": _atomic_write(Path(html_path), lambda tmp: Path(tmp).write_text(html))}
+    out = {"html": atomic_write(Path(html_path), lambda tmp: Path(tmp).write_text(html))}
     if pdf_path is not None:
         out["pdf"] = write_pdf(html, pdf_path)
     return out

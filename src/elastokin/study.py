@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+from .atomic import atomic_write
 from .config import apply_overrides, build_case, read_settings
 from .errors import ConfigError, ElastokinError
 
@@ -789,23 +790,7 @@ def read_table(path):
 
 def write_table(table, path) -> Path:
     """Write a table to CSV atomically."""
-    import os
-    import tempfile
-
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        table.to_csv(tmp, index=False, na_rep="")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return atomic_write(path, lambda tmp: table.to_csv(tmp, index=False, na_rep=""))
 
 
 def select(table, sweep: str | None, quantity: str, statistic: str, limb: str = ""):
@@ -1112,20 +1097,9 @@ def evaluate_claims(table, sweep_parameters: dict[str, dict[str, str]],
 
 def write_claims(results: list[ClaimResult], json_path, csv_path=None) -> Path:
     """Write claim results as JSON (what the report reads) and, optionally, a CSV table."""
-    import os
-    import tempfile
-
-    path = Path(json_path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     text = json.dumps([r.as_dict() for r in results], indent=1, default=_json_default,
                       ensure_ascii=False)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)
-    os.replace(tmp, path)
+    path = atomic_write(json_path, lambda tmp: Path(tmp).write_text(text))
     if csv_path is not None:
         write_table(claims_frame(results), csv_path)
     return path
