@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ConfigError, WorkspaceError
-from .trajectory import PoseHistory
+from .trajectory import PoseHistory, _frozen_array
 
 __all__ = [
     "LimbKinematics",
@@ -38,13 +38,6 @@ __all__ = [
     "rps_constraint_residual",
     "wrench_matrix",
 ]
-
-
-def _frozen_array(value: ArrayLike) -> np.ndarray:
-    # Read-only copies make the frozen result immutable for everyone who holds it.
-    array = np.array(value, dtype=float)
-    array.setflags(write=False)
-    return array
 
 
 @dataclass(frozen=True)
