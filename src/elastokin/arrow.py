@@ -31,8 +31,29 @@ import numpy as np
 from .errors import SingularConfigurationError
 
 
+class _ArrowLayout:
+    """Sizes and vector splitting of a block-arrow matrix, from its head (h, h) and coupling
+    (n_bodies, n, h), whatever the storage of its bodies."""
+
+    __slots__ = ()
+
+    @property
+    def n_head(self) -> int:
+        return self.head.shape[0]
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        n = self.n_head + self.coupling.shape[0] * self.coupling.shape[1]
+        return (n, n)
+
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(head part, body parts of shape (n_bodies, n, ...)) of a flat vector or matrix."""
+        h = self.n_head
+        return x[:h], x[h:].reshape(*self.coupling.shape[:2], *x.shape[1:])
+
+
 @dataclass(frozen=True, eq=False)
-class ArrowMatrix:
+class ArrowMatrix(_ArrowLayout):
     """A symmetric block-arrow matrix.
 
     Attributes
@@ -47,20 +68,6 @@ class ArrowMatrix:
     head: np.ndarray
     coupling: np.ndarray
     body: np.ndarray
-
-    @property
-    def n_head(self) -> int:
-        return self.head.shape[0]
-
-    @property
-    def shape(self) -> tuple[int, int]:
-        n = self.n_head + self.body.shape[0] * self.body.shape[1]
-        return (n, n)
-
-    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(head part, body parts of shape (n_bodies, n, ...)) of a flat vector or matrix."""
-        h = self.n_head
-        return x[:h], x[h:].reshape(self.body.shape[0], self.body.shape[1], *x.shape[1:])
 
     def __matmul__(self, x: np.ndarray) -> np.ndarray:
         """The product with a flat vector (n,) or with several as columns (n, m)."""
@@ -133,7 +140,7 @@ def lower_band(A: np.ndarray, w: int | None = None) -> np.ndarray:
     return np.where(valid, A[..., np.minimum(i + d, n - 1), i], 0.0)
 
 
-class BandedArrow:
+class BandedArrow(_ArrowLayout):
     """A symmetric block-arrow matrix whose bodies are band matrices.
 
     Attributes
@@ -170,22 +177,8 @@ class BandedArrow:
         return cls(A.head, A.coupling, lower_band(A.body, half_bandwidth))
 
     @property
-    def n_head(self) -> int:
-        return self.head.shape[0]
-
-    @property
     def half_bandwidth(self) -> int:
         return self.band.shape[2] - 1
-
-    @property
-    def shape(self) -> tuple[int, int]:
-        n = self.n_head + self.band.shape[0] * self.band.shape[1]
-        return (n, n)
-
-    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(head part, body parts of shape (n_bodies, n, ...)) of a flat vector or matrix."""
-        h = self.n_head
-        return x[:h], x[h:].reshape(self.band.shape[0], self.band.shape[1], *x.shape[1:])
 
     def diagonal(self) -> np.ndarray:
         """The main diagonal (n,)."""
