@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from .config import apply_overrides, build_case
-from .solver import frequencies_at, simulate
+from .solver import build_assembler, frequencies_at, limb_kinematics, nominal_motion, simulate
 
 
 def observed_order(h, q, floor: float = 0.0) -> float:
@@ -86,7 +86,6 @@ def _fixed_damping(settings: dict) -> dict:
     if settings["damping"]["frequencies"] != "auto":
         return settings
     case = build_case(apply_overrides(settings, ["modal.n_instants=1"]))
-    from .solver import build_assembler, limb_kinematics, nominal_motion
 
     t = np.array([0.0])
     poses = nominal_motion(case, t)
