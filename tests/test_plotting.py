@@ -69,3 +69,30 @@ def test_figure_kind_draws_labelled_axes(kind, make, tmp_path):
     plotting.draw_figure(figure, ds, table, png, svg)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert b"<svg" in svg.read_bytes()[:2000]
+
+
+def test_figures_of_one_sweep_in_one_call_are_opaque_images(tmp_path):
+    """draw_figures draws every figure of a sweep from one read of its data, each into its own
+    PNG (RGB, white background: nothing for the PDF to split off) and SVG."""
+    from PIL import Image
+
+    ds = mass_sweep()
+    table = indicator_table(ds)
+    specs = [spec(kind, ds) for kind in ("errors", "stress", "frequency")]
+    pngs = [tmp_path / f"{s.kind}.png" for s in specs]
+    svgs = [tmp_path / f"{s.kind}.svg" for s in specs]
+    written = plotting.draw_figures(specs, ds, table, pngs, svgs)
+    assert sorted(written) == sorted(pngs + svgs)
+    for png in pngs:
+        with Image.open(png) as image:
+            assert image.mode == "RGB"
+            corner = image.getpixel((0, 0))
+        assert corner == (255, 255, 255)
+
+
+def test_figures_need_one_path_per_figure(tmp_path):
+    ds = mass_sweep()
+    specs = [spec("errors", ds), spec("stress", ds)]
+    with pytest.raises(ValueError, match="one PNG .* per figure \\(2\\), got 1 PNG"):
+        plotting.draw_figures(specs, ds, indicator_table(ds), [tmp_path / "a.png"])
+    assert not (tmp_path / "a.png").exists()

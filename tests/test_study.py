@@ -108,6 +108,13 @@ def test_reference_study_computes_every_case_once():
     assert sorted(f.number for f in study.figures.values()) == list(range(2, 14))
     assert "fig08_stress_vs_link_diameter" in study.figures
     assert all(name.startswith(f"fig{f.number:02d}_") for name, f in study.figures.items())
+    # the figures of each sweep (one workflow job each) cover every figure exactly once
+    by_sweep = {name: study.sweep_figures(name) for name in study.sweeps}
+    assert by_sweep["pose"] == ["fig02_errors_vs_time", "fig06_stress_vs_time",
+                                "fig10_frequencies_vs_time"]
+    assert sorted(sum(by_sweep.values(), [])) == sorted(study.figures)
+    with pytest.raises(ConfigError, match="sweep 'nope' is not in the study"):
+        study.sweep_figures("nope")
 
 
 def base_config(**sweeps):

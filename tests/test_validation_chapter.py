@@ -204,6 +204,14 @@ def test_validation_figures_have_labelled_axes_and_legends(opensees, convergence
         png, svg = tmp_path / f"{name}.png", tmp_path / f"{name}.svg"
         plotting.draw_validation_figure(name, ds, png, svg)
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and b"<svg" in svg.read_bytes()[:2000]
+    # all of them in one call, each dataset read once; a missing source is named
+    names = list(plotting.VALIDATION_FIGURES)
+    pngs = [tmp_path / "all" / f"{name}.png" for name in names]
+    written = plotting.draw_validation_figures(names, sources, pngs, tolerance=1e-10)
+    assert written == pngs and all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+    without = {k: v for k, v in sources.items() if k != "mesh"}
+    with pytest.raises(ValueError, match="got none for 'mesh'"):
+        plotting.draw_validation_figures(names, without, pngs)
 
 
 def test_report_chapter_shows_every_table(opensees, convergence, tmp_path):

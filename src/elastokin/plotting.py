@@ -155,7 +155,8 @@ def _category_order(table, column):
 
 
 def _draw(ax, rows, spec: Figure, y: str, hue: str | None, hue_order=None, legend_title=None):
-    """A line per hue level vs a numeric parameter, or grouped bars vs a categorical one."""
+    """A line per hue level vs a numeric parameter, or grouped bars vs a categorical one. Each
+    point and bar is one case: no estimator, no error bar (there is no sample to draw it from)."""
     import seaborn as sns
 
     n_hue = rows[hue].nunique() if hue else 1
@@ -167,7 +168,7 @@ def _draw(ax, rows, spec: Figure, y: str, hue: str | None, hue_order=None, legen
     else:
         order = _category_order(rows, "x")
         sns.barplot(data=rows, x="x", y=y, hue=hue, hue_order=hue_order, order=order,
-                    palette=palette, ax=ax, legend=bool(hue),
+                    palette=palette, ax=ax, legend=bool(hue), errorbar=None,
                     color=None if hue else sns.color_palette(PALETTE)[0])
     if hue and ax.get_legend() is not None:
         ax.legend(title=legend_title or hue.replace("_", " "), fontsize="small",
@@ -226,7 +227,7 @@ def stress(table, spec: Figure, ds=None):
 
                 order = _category_order(rows, "x")
                 sns.barplot(data=rows, x="limb", y="y", hue="x", hue_order=order, ax=ax,
-                            palette=sns.color_palette(PALETTE, len(order)))
+                            palette=sns.color_palette(PALETTE, len(order)), errorbar=None)
                 ax.set_xlabel("limb")
                 ax.legend(title=spec.axis["long_name"], fontsize="small",
                           title_fontsize="small")
@@ -305,6 +306,21 @@ def _save(fig, path: Path, **kw) -> Path:
     return atomic_write(path, lambda tmp: fig.savefig(tmp, **kw))
 
 
+def _save_png(fig, path: Path, dpi: int) -> Path:
+    """Save an opaque RGB PNG atomically: the figures have a white background, and without an
+    alpha channel the PDF report embeds the image as it is instead of splitting off a mask."""
+    import io
+
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi, facecolor="white")
+    image = Image.open(buffer)
+    opaque = Image.new("RGB", image.size, "white")
+    opaque.paste(image, mask=image.getchannel("A"))
+    return atomic_write(path, lambda tmp: opaque.save(tmp, format="png", dpi=(dpi, dpi)))
+
+
 def draw_figure(spec: Figure | dict, sweep, table, png, svg=None, dpi: int = 150):
     """Draw figure ``spec`` from its sweep dataset (or path) and the sweep's indicator table
     (DataFrame or CSV path); write it to ``png`` (and ``svg``). Returns the matplotlib figure's
@@ -324,10 +340,28 @@ def draw_figure(spec: Figure | dict, sweep, table, png, svg=None, dpi: int = 150
         fig = draw(ds, spec) if spec.kind.endswith("_time") else draw(table, spec, ds)
         number = f"Fig. {spec.number}: " if spec.number else ""
         fig.suptitle(number + spec.title, fontsize="large")
-        paths = [_save(fig, png, dpi=dpi, metadata={"Software": None})]
+        paths = [_save_png(fig, png, dpi)]
         if svg is not None:
             paths.append(_save(fig, svg, metadata={"Date": None}))
     plt.close(fig)
+    return paths
+
+
+def draw_figures(specs, sweep, table, pngs, svgs=None, dpi: int = 150) -> list[Path]:
+    """Draw several figures of one sweep, reading its dataset and table once: ``specs[i]``
+    into ``pngs[i]`` (and ``svgs[i]``). Returns the paths written."""
+    from .dataset import read_dataset
+
+    if len(pngs) != len(specs) or (svgs is not None and len(svgs) != len(specs)):
+        raise ValueError(f"draw_figures: expected one PNG (and SVG) path per figure "
+                         f"({len(specs)}), got {len(pngs)} PNG and "
+                         f"{'no' if svgs is None else len(svgs)} SVG paths")
+    ds = read_dataset(sweep) if isinstance(sweep, (str, os.PathLike)) else sweep
+    if isinstance(table, (str, os.PathLike)):
+        table = read_table(table)
+    paths = []
+    for k, spec in enumerate(specs):
+        paths += draw_figure(spec, ds, table, pngs[k], None if svgs is None else svgs[k], dpi)
     return paths
 
 
@@ -596,8 +630,41 @@ def draw_validation_figure(name: str, dataset, png, svg=None, dpi: int = 150, **
     with axes_style, context:
         fig = VALIDATION_KINDS[name](ds, **options)
         fig.suptitle(VALIDATION_FIGURES[name]["title"], fontsize="large")
-        paths = [_save(fig, png, dpi=dpi, metadata={"Software": None})]
+        paths = [_save_png(fig, png, dpi)]
         if svg is not None:
             paths.append(_save(fig, svg, metadata={"Date": None}))
     plt.close(fig)
     return paths
+
+
+def draw_validation_figures(names, datasets: dict, pngs, svgs=None, dpi: int = 150,
+                            **options) -> list[Path]:
+    """Draw several validation figures, each from the dataset of its ``source``
+    (:data:`VALIDATION_FIGURES`): ``datasets`` maps the sources to datasets or paths, each read
+    once; ``options`` go to the drawing functions that take them (``tolerance`` of
+    ``energy_balance``). Returns the paths written."""
+    from .dataset import read_dataset
+
+    names = list(names)
+    unknown = [n for n in names if n not in VALIDATION_KINDS]
+    if unknown:
+        raise ValueError(f"validation figure: expected one of {', '.join(VALIDATION_KINDS)}, "
+                         f"got {unknown[0]!r}")
+    sources = {VALIDATION_FIGURES[n]["source"] for n in names}
+    missing = sorted(sources - set(datasets))
+    if missing:
+        raise ValueError(f"validation figures {', '.join(names)}: expected datasets for the "
+                         f"sources {', '.join(sorted(sources))}, got none for {missing[0]!r}")
+    read = {source: read_dataset(d) if isinstance(d, (str, os.PathLike)) else d
+            for source, d in datasets.items() if source in sources}
+    paths = []
+    for k, name in enumerate(names):
+        taken = {key: value for key, value in options.items()
+                 if name in _VALIDATION_OPTIONS.get(key, ())}
+        paths += draw_validation_figure(name, read[VALIDATION_FIGURES[name]["source"]], pngs[k],
+                                        None if svgs is None else svgs[k], dpi, **taken)
+    return paths
+
+
+_VALIDATION_OPTIONS = {"tolerance": ("energy_balance",)}
+"""The figures each option of :func:`draw_validation_figures` is for."""

@@ -203,6 +203,11 @@ class Study:
                               f"{', '.join(self.figures)}")
         return self.figures[name]
 
+    def sweep_figures(self, name: str) -> list[str]:
+        """The names of the figures drawn from sweep ``name``, in the configuration's order."""
+        self.sweep(name)
+        return [figure for figure, spec in self.figures.items() if spec.sweep == name]
+
     def sweep_parameters(self) -> dict[str, dict[str, str]]:
         """``{sweep: {dimension name: dotted key}}``, what :func:`evaluate_claims` needs."""
         return {name: sweep.keys for name, sweep in self.sweeps.items()}

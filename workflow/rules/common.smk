@@ -37,12 +37,10 @@ def sweep_cases(wildcards):
     return [case_path(name) for name in STUDY.sweep(wildcards.sweep).cases]
 
 
-def figure_inputs(wildcards):
-    sweep = STUDY.figure(wildcards.figure).sweep
-    return {
-        "sweep": f"results/sweeps/{sweep}.nc",
-        "table": f"results/tables/indicators/{sweep}.csv",
-    }
+def rst_text(text):
+    """Plain text for a reStructuredText caption of Snakemake's report (|…| would be a
+    substitution)."""
+    return text.replace("|", "\\|")
 
 
 def all_targets():

@@ -17,6 +17,9 @@ def validation_source():
 
 
 VALIDATION = STUDY.report.get("validation") or {}
+# The fixed-pose and convergence studies need no case: scheduled first, they and their figures
+# are done while the cases run instead of waiting at the end of the study with the report.
+VALIDATION_PRIORITY = 10
 VALIDATION_SOURCE = validation_source()
 VALIDATION_DATA = {
     "opensees": "results/validation/opensees.nc",
@@ -32,18 +35,20 @@ VALIDATION_TARGETS = [
 ]
 
 
-def validation_figure_inputs(wildcards):
-    """The figure's dataset; the energy balance figure also reads the balances' tolerance."""
-    source = VALIDATION_FIGURES[wildcards.vfigure]["source"]
-    if source == "base_case":
-        return {"dataset": case_path(ek.BASE), "balances": VALIDATION_DATA["balances"]}
-    return {"dataset": VALIDATION_DATA[source]}
-
-
-def validation_caption(wildcards):
-    """The figure's caption for Snakemake's report (reStructuredText: |…| would be a
-    substitution)."""
-    return VALIDATION_FIGURES[wildcards.vfigure]["caption"].replace("|", "\\|")
+def validation_figure_inputs(names):
+    """The datasets the validation figures ``names`` are drawn from, by source; the energy
+    balance figure also reads the balances' tolerance."""
+    inputs = {}
+    for name in names:
+        source = VALIDATION_FIGURES[name]["source"]
+        if source == "base_case":
+            inputs |= {
+                "base_case": case_path(ek.BASE),
+                "balances": VALIDATION_DATA["balances"],
+            }
+        else:
+            inputs[source] = VALIDATION_DATA[source]
+    return inputs
 
 
 rule validation_opensees:
@@ -51,6 +56,7 @@ rule validation_opensees:
         VALIDATION_DATA["opensees"],
     log:
         "results/logs/validation/opensees.log",
+    priority: VALIDATION_PRIORITY
     threads: 1
     params:
         settings=STUDY.base_settings,
@@ -66,6 +72,7 @@ rule validation_mesh:
         VALIDATION_DATA["mesh"],
     log:
         "results/logs/validation/mesh_convergence.log",
+    priority: VALIDATION_PRIORITY
     threads: 1
     params:
         study="mesh",
@@ -82,6 +89,7 @@ rule validation_time_step:
         VALIDATION_DATA["time_step"],
     log:
         "results/logs/validation/time_step_convergence.log",
+    priority: VALIDATION_PRIORITY
     threads: 1
     params:
         study="time_step",
@@ -109,24 +117,40 @@ rule validation_balances:
         "../scripts/validation_balances.py"
 
 
-rule validation_figure:
-    input:
-        unpack(validation_figure_inputs),
-    output:
-        png=report(
-            "results/validation/{vfigure}.png",
-            caption="../report/validation_figure.rst",
-            category="Validation",
-            labels={"figure": "{vfigure}"},
-        ),
-        svg="results/validation/{vfigure}.svg",
-    log:
-        "results/logs/validation/figures/{vfigure}.log",
-    wildcard_constraints:
-        vfigure="|".join(VALIDATION_FIGURES),
-    threads: 1
-    params:
-        caption=validation_caption,
-        source=SOURCE["plotting"],
-    script:
-        "../scripts/validation_figure.py"
+# The validation figures in two jobs: those of the fixed-pose and convergence studies, ready
+# early, and the energy balance of the base case, which waits for the balances of all cases.
+VALIDATION_FIGURE_JOBS = {
+    "studies": [n for n, f in VALIDATION_FIGURES.items() if f["source"] != "base_case"],
+    "base_case": [
+        n for n, f in VALIDATION_FIGURES.items() if f["source"] == "base_case"
+    ],
+}
+
+for job_name, names in VALIDATION_FIGURE_JOBS.items():
+
+    rule:
+        name:
+            f"validation_figures_{job_name}"
+        input:
+            **validation_figure_inputs(names),
+        output:
+            png=[
+                report(
+                    f"results/validation/{name}.png",
+                    caption="../report/figures.rst",
+                    category="Validation",
+                    labels={"figure": name},
+                )
+                for name in names
+            ],
+            svg=[f"results/validation/{name}.svg" for name in names],
+        log:
+            f"results/logs/validation/figures/{job_name}.log",
+        priority: VALIDATION_PRIORITY if job_name == "studies" else 0
+        threads: 1
+        params:
+            figures=names,
+            captions={n: rst_text(VALIDATION_FIGURES[n]["caption"]) for n in names},
+            source=SOURCE["plotting"],
+        script:
+            "../scripts/validation_figures.py"

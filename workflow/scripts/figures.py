@@ -1,0 +1,11 @@
+"""Adapter of the figure rules: draw the figures of one sweep (PNG and SVG) from its sweep
+dataset and indicator table."""
+
+from elastokin.plotting import draw_figures
+from elastokin.study import logged
+
+smk = snakemake  # noqa: F821 (injected by Snakemake)
+
+with logged(smk.log[0]):
+    draw_figures(smk.params.figures, smk.input.sweep, smk.input.table, smk.output.png,
+                 smk.output.svg)

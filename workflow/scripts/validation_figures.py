@@ -1,0 +1,17 @@
+"""Adapter of the validation figure rules: draw validation figures (PNG and SVG) from their
+datasets."""
+
+from elastokin.dataset import read_dataset
+from elastokin.plotting import draw_validation_figures
+from elastokin.study import logged
+
+smk = snakemake  # noqa: F821 (injected by Snakemake)
+
+with logged(smk.log[0]):
+    datasets = {source: smk.input[source] for source in
+                ("opensees", "mesh", "time_step", "base_case") if hasattr(smk.input, source)}
+    options = {}
+    if hasattr(smk.input, "balances"):
+        options["tolerance"] = read_dataset(smk.input.balances).attrs["equation_tolerance"]
+    draw_validation_figures(smk.params.figures, datasets, smk.output.png, smk.output.svg,
+                            **options)
