@@ -1,12 +1,14 @@
-# Sweeps: the cases of each sweep concatenated along its parameters, their trend indicators
-# (one table per sweep, then one for the study) and the paper's claims tested on them.
+# Sweeps: the cases of each sweep concatenated along its parameters and their trend indicators
+# (one job per sweep: dataset and table), then the study's table and the paper's claims tested
+# on them.
 
 
-rule combine_sweep:
+rule sweep:
     input:
         sweep_cases,
     output:
-        "results/sweeps/{sweep}.nc",
+        dataset="results/sweeps/{sweep}.nc",
+        indicators="results/tables/indicators/{sweep}.csv",
     log:
         "results/logs/sweeps/{sweep}.log",
     threads: 1
@@ -14,21 +16,7 @@ rule combine_sweep:
         sweep=lambda wildcards: STUDY.sweep(wildcards.sweep).as_dict(),
         source=SOURCE["study"],
     script:
-        "../scripts/combine_sweep.py"
-
-
-rule sweep_indicators:
-    input:
-        "results/sweeps/{sweep}.nc",
-    output:
-        "results/tables/indicators/{sweep}.csv",
-    log:
-        "results/logs/indicators/{sweep}.log",
-    threads: 1
-    params:
-        source=SOURCE["study"],
-    script:
-        "../scripts/sweep_indicators.py"
+        "../scripts/sweep.py"
 
 
 rule indicator_table:
