@@ -140,25 +140,26 @@ def _wide_table(rows, params: list[str], labels: dict, columns) -> dict:
     ``columns``: (header, quantity, statistic, limb, units); values shown with an SI prefix
     chosen per column (fractions in %).
     """
-    def pick(r, q, s, lb):
-        return r[(r.quantity == q) & (r.statistic == s) & (r.limb == lb)]["value"]
-
+    # one lookup (case, quantity, statistic, limb) -> value instead of a filter per cell
+    value = dict(zip(zip(rows["case"], rows["quantity"], rows["statistic"], rows["limb"]),
+                     rows["value"].astype(float)))
+    cases = list(dict.fromkeys(rows["case"]))
     scales = {}
     for header, q, s, lb, units in columns:
-        v = pick(rows, q, s, lb)
-        peak = float(v.abs().max()) if len(v) else 0.0
+        v = [abs(value[c, q, s, lb]) for c in cases if (c, q, s, lb) in value]
+        peak = max(v) if v else 0.0
         scales[header] = (100.0, "%") if units == "1" else si_scale(peak, units)
     head = [*(labels[p] for p in params)] or ["case"]
     head += [
         f"{h} ({scales[h][1].replace('^2', '²')})" if scales[h][1] else h for h, *_ in columns]
+    first_rows = rows.drop_duplicates("case").set_index("case")
     body = []
-    for case in dict.fromkeys(rows["case"]):
-        r = rows[rows["case"] == case]
-        first = r.iloc[0]
+    for case in cases:
+        first = first_rows.loc[case]
         cells = [_fmt(first[p]) if p in first else "" for p in params] or [case]
         for header, q, s, lb, _units in columns:
-            v = pick(r, q, s, lb)
-            cells.append(f"{float(v.iloc[0]) * scales[header][0]:.4g}" if len(v) else "")
+            key = (case, q, s, lb)
+            cells.append(f"{value[key] * scales[header][0]:.4g}" if key in value else "")
         body.append({"case": case, "cells": cells})
     return {"head": head, "rows": body}
 
