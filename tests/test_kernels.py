@@ -154,6 +154,23 @@ def test_combined_matrices_and_products_equal_the_assembled_ones(element):
 
 
 @pytest.mark.parametrize("element", ["hermite5", "hermite3"])
+def test_products_along_a_history_equal_the_assembled_matrices(element):
+    # the energy balance's batched products M_k X[k], K_k X[k] against the dense matrices
+    _, asm = reference_assembler([f"discretization.element={element}"])
+    rng = np.random.default_rng(5)
+    steps = np.array([0, 3, 17, 40, 40])
+    X = rng.normal(size=(len(steps), asm.n_dof))
+    for which in ("M", "K"):
+        rows = asm.product(which, X, steps)
+        for i, k in enumerate(steps):
+            D = asm.matrices(k)[0 if which == "M" else 1].to_dense()
+            ref = D @ X[i]
+            np.testing.assert_allclose(rows[i], ref, rtol=1e-12, atol=1e-14 * np.abs(ref).max())
+    with pytest.raises(ValueError, match="which = 'M' or 'K', got 'C'"):
+        asm.product("C", X, steps)
+
+
+@pytest.mark.parametrize("element", ["hermite5", "hermite3"])
 def test_fast_integration_equals_the_dense_matrix_path(element):
     # the banded KedStep path against explicit dense matrices and LAPACK solves, re-evaluated
     # at every step along the reference circle. Measured for hermite5 (hermite3: 10–100 times

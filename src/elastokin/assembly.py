@@ -463,15 +463,24 @@ class SystemAssembler:
         rows (len(k), n_dof), batched over the instants without forming the matrices.
 
         The system matrices are the link matrices transferred to the system coordinates,
-        A = Gᵀ A_link G with ζ = G q (:meth:`link_dofs`), plus the platform's own mass.
+        A = Gᵀ A_link G with ζ = G q (:meth:`link_dofs`), plus the platform's own mass
+        (:func:`elastokin.kernels.link_product_along`).
         """
-        scale = (self._t if which == "M" else self._s)[k]
-        zeta = self.link_dofs(q, k)
-        y = scale * self._through("M" if which == "M" else "K", scale * zeta)
-        head = np.einsum("tkaj,tka->tj", self.structure.transfer[k], y[:, :, self.link.tip])
-        if which == "M":
-            head = head + np.einsum("tij,tj->ti", self.structure.platform_mass[k], q[:, :6])
-        return np.concatenate([head, y[:, :, self.link.free].reshape(len(k), -1)], axis=1)
+        from . import kernels
+
+        if which not in ("M", "K"):
+            raise ValueError(f"product: expected which = 'M' or 'K', got {which!r}")
+        k = np.asarray(k)
+        every = k.shape == (len(self._t),) and bool((k == np.arange(len(k))).all())
+        pick = (lambda a: a) if every else (lambda a: a[k])   # a whole history: no copies
+        tables = self._tables
+        mass = which == "M"
+        return kernels.link_product_along(
+            pick(self._t if mass else self._s), tables.order,
+            tables.M_band if mass else tables.K_band, tables.free_position,
+            tables.tip_position, pick(self._transfer),
+            pick(self._platform_mass) if mass else np.zeros((0, 6, 6)),
+            np.ascontiguousarray(q, dtype=float))
 
     def link_dofs(self, q: np.ndarray, k: np.ndarray) -> np.ndarray:
         """Full link vectors ζ (len(k), n_l, N) from system vectors q (len(k), n_dof) at instants k."""

@@ -58,6 +58,7 @@ __all__ = [
     "band_cholesky",
     "band_solve",
     "link_products",
+    "link_product_along",
     "sym_band_matvec",
     "tip_blocks_to_arrow",
 ]
@@ -402,6 +403,33 @@ def tip_blocks_to_arrow(blocks, n_f, w, T, head0):
 
 
 @njit(cache=True)
+def _gather_link(x, off, free, tip, T, z):
+    """z (N,) = the link vector ζ = G x of one link: its free DOF from x[off:], its tip
+    displacement T x_0 (T (3, 6)), zero elsewhere."""
+    z[:] = 0.0
+    for f in range(free.size):
+        z[free[f]] = x[off + f]
+    for i in range(3):
+        u = 0.0
+        for j in range(6):
+            u += T[i, j] * x[j]
+        z[tip[i]] = u
+
+
+@njit(cache=True)
+def _scatter_link(y, off, free, tip, T, out):
+    """out += Gᵀ y for the link vector y (N,): its free DOF to out[off:], its tip force to the
+    platform through Tᵀ."""
+    for f in range(free.size):
+        out[off + f] += y[free[f]]
+    for j in range(6):
+        acc = 0.0
+        for i in range(3):
+            acc += T[i, j] * y[tip[i]]
+        out[j] += acc
+
+
+@njit(cache=True)
 def link_products(t, s, order, M_band, K_band, free, tip, T, M0, x_mass, x_damping,
                   x_stiffness, a, b):
     """M_q x_mass + C_q x_damping + K_q x_stiffness for Rayleigh C_q = a M_q + b K_q,
@@ -434,20 +462,9 @@ def link_products(t, s, order, M_band, K_band, free, tip, T, M0, x_mass, x_dampi
     ym = np.empty(N)
     yk = np.empty(N)
     for k in range(n_l):
-        zm[:] = 0.0
-        zk[:] = 0.0
         off = 6 + k * n_f
-        for f in range(n_f):
-            zm[free[f]] = xm[off + f]
-            zk[free[f]] = xk[off + f]
-        for i in range(3):
-            um = 0.0
-            uk = 0.0
-            for j in range(6):
-                um += T[k, i, j] * xm[j]
-                uk += T[k, i, j] * xk[j]
-            zm[tip[i]] = um
-            zk[tip[i]] = uk
+        _gather_link(xm, off, free, tip, T[k], zm)
+        _gather_link(xk, off, free, tip, T[k], zk)
         for i in range(N):
             zm[i] *= t[k, order[i]]
             zk[i] *= s[k, order[i]]
@@ -457,16 +474,51 @@ def link_products(t, s, order, M_band, K_band, free, tip, T, M0, x_mass, x_dampi
         sym_band_matvec(K_band, zk, yk)
         for i in range(N):
             ym[i] = t[k, order[i]] * ym[i] + s[k, order[i]] * yk[i]
-        for f in range(n_f):
-            y[off + f] = ym[free[f]]
-        for j in range(6):
-            acc = 0.0
-            for i in range(3):
-                acc += T[k, i, j] * ym[tip[i]]
-            y[j] += acc
+        _scatter_link(ym, off, free, tip, T[k], y)
     for i in range(6):
         acc = 0.0
         for j in range(6):
             acc += M0[i, j] * xm[j]
         y[i] += acc
     return y
+
+
+@njit(cache=True)
+def link_product_along(scale, order, band, free, tip, T, M0, X):
+    """The rows A_k X[k] at every instant k of a history, for one system matrix A_q = Σ Gᵀ
+    diag(c) Â diag(c) G (+ the platform's M_0 if given): the energy balance's products.
+
+    Parameters
+    ----------
+    scale : (n_t, n_l, N)      the matrix's scale vectors (t for M̂, s for K̂), link DOF order
+    order, free, tip           as :func:`link_products`;  band : (N, w+1) Â in that order
+    T : (n_t, n_l, 3, 6)       tip transfer matrices
+    M0 : (n_t, 6, 6) or (0, 6, 6)   platform mass (M), or empty (K)
+    X : (n_t, 6 + n_l n_f)
+    """
+    n_t, n_dof = X.shape
+    n_l, N = scale.shape[1], scale.shape[2]
+    n_f = free.size
+    Y = np.zeros_like(X)
+    z = np.empty(N)
+    y = np.empty(N)
+    for k in range(n_t):
+        x = X[k]
+        out = Y[k]
+        for m in range(n_l):
+            off = 6 + m * n_f
+            _gather_link(x, off, free, tip, T[k, m], z)
+            for i in range(N):
+                z[i] *= scale[k, m, order[i]]
+                y[i] = 0.0
+            sym_band_matvec(band, z, y)
+            for i in range(N):
+                y[i] *= scale[k, m, order[i]]
+            _scatter_link(y, off, free, tip, T[k, m], out)
+        if M0.shape[0] > 0:
+            for i in range(6):
+                acc = 0.0
+                for j in range(6):
+                    acc += M0[k, i, j] * x[j]
+                out[i] += acc
+    return Y
