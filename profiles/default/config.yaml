@@ -5,3 +5,7 @@ rerun-incomplete: true
 show-failed-logs: true
 keep-going: true
 printshellcmds: true
+# The ILP scheduler runs a solver process at every scheduling round, which on two cores takes
+# CPU from the jobs (the default study: 58 s with it, 50 s without); with no temporary files
+# it would optimise nothing the greedy one misses (it follows the rule priorities as well).
+scheduler: greedy
