@@ -18,7 +18,8 @@ def validation_source():
 
 VALIDATION = STUDY.report.get("validation") or {}
 # The fixed-pose and convergence studies need no case: scheduled first, they and their figures
-# are done while the cases run instead of waiting at the end of the study with the report.
+# are done while the cases run instead of waiting at the end of the study with the report; the
+# balances and the energy balance figure, short, go before the figures of the last sweeps.
 VALIDATION_PRIORITY = 10
 VALIDATION_SOURCE = validation_source()
 VALIDATION_DATA = {
@@ -108,6 +109,7 @@ rule validation_balances:
         VALIDATION_DATA["balances"],
     log:
         "results/logs/validation/balances.log",
+    priority: VALIDATION_PRIORITY
     threads: 1
     params:
         cases=list(STUDY.cases),
@@ -146,7 +148,7 @@ for job_name, names in VALIDATION_FIGURE_JOBS.items():
             svg=[f"results/validation/{name}.svg" for name in names],
         log:
             f"results/logs/validation/figures/{job_name}.log",
-        priority: VALIDATION_PRIORITY if job_name == "studies" else 0
+        priority: VALIDATION_PRIORITY
         threads: 1
         params:
             figures=names,
