@@ -4,6 +4,7 @@ Run from the repository root::
 
     python benchmarks/run.py                      # solver and modal benchmarks
     python benchmarks/run.py --study              # also the tiny and the full default study
+                                                  # (3 clean runs each, --study-repeat N)
     python benchmarks/run.py --json bench.json    # where the table goes as JSON
 
 Every figure is the median of several repetitions, on one core (BLAS threads pinned to 1).
@@ -168,16 +169,23 @@ def scaling(kind: str, counts=(4, 8, 16, 32, 64, 128)) -> dict:
     }
 
 
-def study_time(configfile: str | None) -> float:
-    """Wall time of ``snakemake --cores 2`` from a clean results directory."""
-    with tempfile.TemporaryDirectory() as tmp:
-        cmd = [shutil.which("snakemake") or "snakemake", "--cores", "2", "-d", tmp, "-s",
-               str(ROOT / "Snakefile"), "--quiet"]
-        if configfile:
-            cmd += ["--configfile", str(ROOT / configfile), "--replace-workflow-config"]
-        start = time.perf_counter()
-        subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
-        return time.perf_counter() - start
+def study_time(configfile: str | None, repeat: int = 1) -> dict:
+    """Wall time of ``snakemake --cores 2`` from a clean results directory (a new scratch
+    directory each run, the numba cache already filled): the median and every run, s."""
+    runs = []
+    for _ in range(repeat):
+        with tempfile.TemporaryDirectory() as tmp:
+            cmd = [shutil.which("snakemake") or "snakemake", "--cores", "2", "-d", tmp, "-s",
+                   str(ROOT / "Snakefile"), "--quiet"]
+            if configfile:
+                cmd += ["--configfile", str(ROOT / configfile), "--replace-workflow-config"]
+            start = time.perf_counter()
+            proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+            runs.append(time.perf_counter() - start)
+            if proc.returncode != 0:
+                sys.exit(f"benchmark: the study {configfile or 'config/config.yaml'} failed "
+                         f"(exit {proc.returncode}):\n{proc.stderr[-3000:]}")
+    return {"median_s": float(np.median(runs)), "runs_s": runs}
 
 
 def main(argv=None) -> int:
@@ -185,6 +193,8 @@ def main(argv=None) -> int:
     parser.add_argument("--json", default="benchmarks/results.json", help="output file")
     parser.add_argument("--study", action="store_true", help="also time the studies")
     parser.add_argument("--no-scaling", action="store_true", help="skip the mesh scaling")
+    parser.add_argument("--study-repeat", type=int, default=3, metavar="N",
+                        help="runs of each study (the median is reported; default 3)")
     args = parser.parse_args(argv)
 
     out = {"machine": machine()}
@@ -204,8 +214,8 @@ def main(argv=None) -> int:
         out["opensees"] = benchmark_against_opensees()
     out.update(first_run_times())
     if args.study:
-        out["tiny_study_s"] = study_time("config/tiny.yaml")
-        out["full_study_s"] = study_time(None)
+        out["tiny_study"] = study_time("config/tiny.yaml", args.study_repeat)
+        out["full_study"] = study_time(None, args.study_repeat)
 
     m = out["machine"]
     print(f"machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}, numpy {m['numpy']},"
@@ -228,9 +238,12 @@ def main(argv=None) -> int:
                  out["first_run_empty_numba_cache_s"], ""))
     rows.append(("first run in a fresh process, numba cache filled, s",
                  out["first_run_filled_numba_cache_s"], ""))
-    for key in ("tiny_study_s", "full_study_s"):
+    for key in ("tiny_study", "full_study"):
         if key in out:
-            rows.append((key.replace("_", " "), out[key], "<= 60" if key == "full_study_s" else ""))
+            runs = ", ".join(f"{t:.1f}" for t in out[key]["runs_s"])
+            rows.append((f"{key.replace('_', ' ')}, snakemake --cores 2, clean, median s",
+                         out[key]["median_s"],
+                         ("<= 60" if key == "full_study" else "") + f"  (runs: {runs})"))
     width = max(len(r[0]) for r in rows)
     for name, value, target in rows:
         print(f"{name:<{width}}  {value:>12.4g}  {target}")
