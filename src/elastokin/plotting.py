@@ -301,24 +301,34 @@ KINDS = {"errors_time": errors_time, "stress_time": stress_time,
 # ---- one figure, two files -----------------------------------------------------------------
 
 
-def _save(fig, path: Path, **kw) -> Path:
-    """Save atomically (a crash never leaves a partial image)."""
-    return atomic_write(path, lambda tmp: fig.savefig(tmp, **kw))
+def _save(fig, png, svg, dpi: int) -> list[Path]:
+    """Write the figure as PNG (and SVG), each atomically (a crash never leaves a partial
+    image). Returns the paths written.
 
-
-def _save_png(fig, path: Path, dpi: int) -> Path:
-    """Save an opaque RGB PNG atomically: the figures have a white background, and without an
-    alpha channel the PDF report embeds the image as it is instead of splitting off a mask."""
-    import io
-
+    The PNG is opaque RGB (the figures have a white background; without an alpha channel the
+    PDF report embeds it without splitting off a mask), drawn once at ``dpi``. The layout the
+    constrained-layout engine finds for that drawing is kept for the SVG: the engine works in
+    figure fractions, so it would find the same layout again, at the cost of a second pass.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi, facecolor="white")
-    image = Image.open(buffer)
-    opaque = Image.new("RGB", image.size, "white")
-    opaque.paste(image, mask=image.getchannel("A"))
-    return atomic_write(path, lambda tmp: opaque.save(tmp, format="png", dpi=(dpi, dpi)))
+    canvas = FigureCanvasAgg(fig)
+    screen_dpi = fig.dpi
+    fig.set_dpi(dpi)
+    try:
+        canvas.draw()
+        rgba = np.asarray(canvas.buffer_rgba())
+    finally:
+        fig.set_dpi(screen_dpi)
+    alpha = rgba[..., 3:].astype(float) / 255.0
+    rgb = (rgba[..., :3] * alpha + 255.0 * (1.0 - alpha)).round().astype(np.uint8)
+    image = Image.fromarray(rgb, mode="RGB")
+    paths = [atomic_write(png, lambda tmp: image.save(tmp, format="png", dpi=(dpi, dpi)))]
+    if svg is not None:
+        fig.set_layout_engine("none")
+        paths.append(atomic_write(svg, lambda tmp: fig.savefig(tmp, metadata={"Date": None})))
+    return paths
 
 
 def draw_figure(spec: Figure | dict, sweep, table, png, svg=None, dpi: int = 150):
@@ -340,9 +350,7 @@ def draw_figure(spec: Figure | dict, sweep, table, png, svg=None, dpi: int = 150
         fig = draw(ds, spec) if spec.kind.endswith("_time") else draw(table, spec, ds)
         number = f"Fig. {spec.number}: " if spec.number else ""
         fig.suptitle(number + spec.title, fontsize="large")
-        paths = [_save_png(fig, png, dpi)]
-        if svg is not None:
-            paths.append(_save(fig, svg, metadata={"Date": None}))
+        paths = _save(fig, png, svg, dpi)
     plt.close(fig)
     return paths
 
@@ -630,9 +638,7 @@ def draw_validation_figure(name: str, dataset, png, svg=None, dpi: int = 150, **
     with axes_style, context:
         fig = VALIDATION_KINDS[name](ds, **options)
         fig.suptitle(VALIDATION_FIGURES[name]["title"], fontsize="large")
-        paths = [_save_png(fig, png, dpi)]
-        if svg is not None:
-            paths.append(_save(fig, svg, metadata={"Date": None}))
+        paths = _save(fig, png, svg, dpi)
     plt.close(fig)
     return paths
 
