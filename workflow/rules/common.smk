@@ -1,5 +1,6 @@
 # The study, built once from the validated configuration, and the paths of its results. All the
 # logic (case names, sweeps, indicators, claims) is in elastokin.study; this file only asks it.
+import compileall
 from pathlib import Path
 
 from elastokin import study as ek
@@ -17,6 +18,11 @@ def study_config_dir():
             return path.parent
     return Path(workflow.basedir) / "config"
 
+
+# Byte-compile the package once, here: every job is a new Python process, and where Python
+# does not write its bytecode cache itself (PYTHONDONTWRITEBYTECODE, common in containers) each
+# would compile the package's source again (~0.25 s a job). A read-only install stays as it is.
+compileall.compile_dir(Path(ek.__file__).parent, quiet=2)
 
 STUDY = ek.build_study(config, study_config_dir())
 SOURCE = {part: ek.source_digest(part) for part in ek.SOURCE_PARTS}
