@@ -72,7 +72,10 @@ def natural_frequencies(K: np.ndarray, M: np.ndarray, n_modes: int, *, modes: bo
                                          "configuration)")
     d = 1.0 / np.sqrt(k_diag)
     try:
-        mu, y = (_largest_mu_sparse if sparse else _largest_mu_dense)(K, M, d, n_modes)
+        if sparse:
+            mu, y = _largest_mu_sparse(K, M, d, n_modes)
+        else:
+            mu, y = _largest_mu_dense(K, M, d, n_modes, vectors=modes)
     except (np.linalg.LinAlgError, SingularConfigurationError):
         raise SingularConfigurationError(
             f"{prefix}the stiffness matrix is not positive definite: the structure has a "
@@ -93,11 +96,18 @@ class _MassNotPositiveDefinite(Exception):
     """Raised by the sparse solver, whose Lanczos vectors are M-orthonormal (M must be PD)."""
 
 
-def _largest_mu_dense(K, M, d, n_modes):
-    """The n_modes largest μ of (M̃ − μ K̃) y = 0, descending, and their y; dense LAPACK."""
+def _largest_mu_dense(K, M, d, n_modes, vectors=True):
+    """The n_modes largest μ of (M̃ − μ K̃) y = 0, descending, and their y (None unless
+    ``vectors``); dense LAPACK (``sygvx``), the scaled copies overwritten in place."""
     n = K.shape[0]
     K_s, M_s = d[:, None] * K * d, d[:, None] * M * d
-    mu, y = scipy.linalg.eigh(M_s, K_s, subset_by_index=[n - n_modes, n - 1])
+    subset = [n - n_modes, n - 1]
+    if not vectors:
+        mu = scipy.linalg.eigh(M_s, K_s, subset_by_index=subset, eigvals_only=True,
+                               overwrite_a=True, overwrite_b=True)
+        return mu[::-1], None
+    mu, y = scipy.linalg.eigh(M_s, K_s, subset_by_index=subset, overwrite_a=True,
+                              overwrite_b=True)
     return mu[::-1], y[:, ::-1]
 
 
