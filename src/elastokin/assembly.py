@@ -38,6 +38,7 @@ import numpy as np
 from . import elements
 from .arrow import ArrowMatrix, BandedArrow, half_bandwidth, lower_band
 from .elements import BeamProperties
+from .spatial import cross
 
 _STRAINS = {"axial_strain": 1, "curvature_v": 2, "curvature_w": 2, "twist_rate": 1}
 
@@ -171,9 +172,9 @@ def local_frames(direction: np.ndarray) -> np.ndarray:
     helper = np.broadcast_to(np.array([0.0, 0.0, 1.0]), e.shape).copy()
     near_z = np.abs(e[..., 2]) > 0.99
     helper[near_z] = (0.0, 1.0, 0.0)
-    y = np.cross(helper, e)
+    y = cross(helper, e)
     y /= np.linalg.norm(y, axis=-1, keepdims=True)
-    z = np.cross(e, y)
+    z = cross(e, y)
     return np.stack([e, y, z], axis=-1)
 
 
@@ -257,7 +258,7 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     Iw = (I_world @ w[..., None])[..., 0]
     Q0 = np.concatenate([
         platform.mass * (mechanism.gravity - poses.acceleration),
-        -((I_world @ dw[..., None])[..., 0] + np.cross(w, Iw)),
+        -((I_world @ dw[..., None])[..., 0] + cross(w, Iw)),
     ], axis=-1)
     return StructureHistory(Le, frames, transfer, link_load, M0, Q0)
 

@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ConfigError, WorkspaceError
+from .spatial import cross
 from .trajectory import PoseHistory, _frozen_array
 
 __all__ = [
@@ -210,8 +211,8 @@ def inverse_kinematics(
 
     r = np.einsum("nij,mj->nmi", poses.rotation, b)
     S = p[:, None, :] + r
-    S_dot = v[:, None, :] + np.cross(w, r)
-    S_ddot = a[:, None, :] + np.cross(w_dot, r) + np.cross(w, np.cross(w, r))
+    S_dot = v[:, None, :] + cross(w, r)
+    S_ddot = a[:, None, :] + cross(w_dot, r) + cross(w, cross(w, r))
 
     d = S - A
     L = np.linalg.norm(d, axis=-1)
@@ -241,8 +242,8 @@ def inverse_kinematics(
         direction=e,
         direction_rate=e_dot,
         direction_acceleration=e_ddot,
-        angular_velocity=np.cross(e, e_dot),
-        angular_acceleration=np.cross(e, e_ddot),
+        angular_velocity=cross(e, e_dot),
+        angular_acceleration=cross(e, e_ddot),
     )
 
 
@@ -293,10 +294,10 @@ def wrench_matrix(
     n_axes = np.array([_unit_axis(x, "constraint axis") for x in axes]).reshape(-1, 3)
 
     e, r = kin.direction, kin.arm
-    limb_rows = np.concatenate([e, np.cross(r, e) / Lc], axis=-1)
+    limb_rows = np.concatenate([e, cross(r, e) / Lc], axis=-1)
     n_t = np.broadcast_to(n_axes, (len(kin.time), len(limbs), 3))
     r_c = r[:, limbs, :]
-    constraint_rows = np.concatenate([n_t, np.cross(r_c, n_t) / Lc], axis=-1)
+    constraint_rows = np.concatenate([n_t, cross(r_c, n_t) / Lc], axis=-1)
     return np.concatenate([limb_rows, constraint_rows], axis=1)
 
 

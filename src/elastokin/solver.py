@@ -21,6 +21,7 @@ from .errors import ConfigError
 from .materials import beam_properties
 from .modal import natural_frequencies
 from .newmark import EnergyBalance, Rayleigh, energy_balance, integrate
+from .spatial import cross
 from .stress import equivalent_stress
 
 
@@ -115,7 +116,7 @@ def rigid_actuator_forces(case: Case, poses, kin) -> tuple[np.ndarray, np.ndarra
     w, dw = poses.angular_velocity, poses.angular_acceleration
     Iw = (I_world @ w[..., None])[..., 0]
     required = np.concatenate([pf.mass * (poses.acceleration - mech.gravity),
-                               (I_world @ dw[..., None])[..., 0] + np.cross(w, Iw)], axis=-1)
+                               (I_world @ dw[..., None])[..., 0] + cross(w, Iw)], axis=-1)
     push = np.linalg.solve(np.swapaxes(W, -1, -2), required[..., None])[..., 0]
     n_l = len(mech.limbs)
     # W's rows are forces on the platform along e_m (away from the base): a push; report tension

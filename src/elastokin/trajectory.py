@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ConfigError
+from .spatial import cross
 
 __all__ = [
     "PoseHistory",
@@ -213,8 +214,8 @@ def angular_rates(
     omega = d_alpha * e_alpha + d_beta * e_beta + d_gamma * e_gamma
     # The joint axes move: e_beta turns with gamma' e_z, e_alpha with gamma' e_z + beta' e_beta, so
     # d/dt e = (angular velocity of the frame carrying it) x e.
-    e_beta_dot = np.cross(d_gamma * e_gamma, e_beta)
-    e_alpha_dot = np.cross(d_gamma * e_gamma + d_beta * e_beta, e_alpha)
+    e_beta_dot = cross(d_gamma * e_gamma, e_beta)
+    e_alpha_dot = cross(d_gamma * e_gamma + d_beta * e_beta, e_alpha)
     omega_dot = (
         accel[..., 0:1] * e_alpha
         + accel[..., 1:2] * e_beta
