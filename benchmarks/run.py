@@ -180,7 +180,7 @@ def study_time(configfile: str | None, repeat: int = 1) -> dict:
             if configfile:
                 cmd += ["--configfile", str(ROOT / configfile), "--replace-workflow-config"]
             start = time.perf_counter()
-            proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+            proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
             runs.append(time.perf_counter() - start)
             if proc.returncode != 0:
                 sys.exit(f"benchmark: the study {configfile or 'config/config.yaml'} failed "

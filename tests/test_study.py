@@ -112,7 +112,7 @@ def test_reference_study_computes_every_case_once():
     by_sweep = {name: study.sweep_figures(name) for name in study.sweeps}
     assert by_sweep["pose"] == ["fig02_errors_vs_time", "fig06_stress_vs_time",
                                 "fig10_frequencies_vs_time"]
-    assert sorted(sum(by_sweep.values(), [])) == sorted(study.figures)
+    assert sorted(f for names in by_sweep.values() for f in names) == sorted(study.figures)
     with pytest.raises(ConfigError, match="sweep 'nope' is not in the study"):
         study.sweep_figures("nope")
 

@@ -57,8 +57,8 @@ __all__ = [
     "arrow_solve",
     "band_cholesky",
     "band_solve",
-    "link_products",
     "link_product_along",
+    "link_products",
     "sym_band_matvec",
     "tip_blocks_to_arrow",
 ]
@@ -496,7 +496,7 @@ def link_product_along(scale, order, band, free, tip, T, M0, X):
     M0 : (n_t, 6, 6) or (0, 6, 6)   platform mass (M), or empty (K)
     X : (n_t, 6 + n_l n_f)
     """
-    n_t, n_dof = X.shape
+    n_t = X.shape[0]
     n_l, N = scale.shape[1], scale.shape[2]
     n_f = free.size
     Y = np.zeros_like(X)
