@@ -1,10 +1,13 @@
-# The study, built once from the validated configuration, and the paths of its results. All the
-# logic (case names, sweeps, indicators, claims) is in elastokin.study; this file only asks it.
+# The study, built once from the validated configuration, the paths of its results and the
+# input functions of every rule. All the logic (case names, sweeps, indicators, claims) is in
+# elastokin.study; this file only asks it.
 import compileall
+import hashlib
 from pathlib import Path
 
 from elastokin import study as ek
 from elastokin.config import read_settings
+from elastokin.plotting import VALIDATION_FIGURES
 
 
 def study_config_dir():
@@ -47,6 +50,42 @@ def rst_text(text):
     """Plain text for a reStructuredText caption of Snakemake's report (|…| would be a
     substitution)."""
     return text.replace("|", "\\|")
+
+
+def figure_paths(names, ext):
+    return [f"results/figures/{name}.{ext}" for name in names]
+
+
+def figure_captions(names):
+    """The captions of the job's figures, by name (Snakemake's report shows them all with each
+    figure of the job)."""
+    return {name: rst_text(STUDY.figure(name).caption) for name in names}
+
+
+def validation_source():
+    """SHA-256 of validation/*.py: a change to the cross-check reruns the validation targets."""
+    h = hashlib.sha256()
+    for path in sorted((Path(workflow.basedir) / "validation").glob("*.py")):
+        for part in (path.name.encode(), path.read_bytes()):
+            h.update(part)
+            h.update(b"\0")
+    return h.hexdigest()
+
+
+def validation_figure_inputs(names):
+    """The datasets the validation figures ``names`` are drawn from, by source; the energy
+    balance figure also reads the balances' tolerance."""
+    inputs = {}
+    for name in names:
+        source = VALIDATION_FIGURES[name]["source"]
+        if source == "base_case":
+            inputs |= {
+                "base_case": case_path(ek.BASE),
+                "balances": VALIDATION_DATA["balances"],
+            }
+        else:
+            inputs[source] = VALIDATION_DATA[source]
+    return inputs
 
 
 def all_targets():

@@ -3,16 +3,6 @@
 # figure stays a target of its own: asking for one runs its sweep's job.
 
 
-def figure_paths(names, ext):
-    return [f"results/figures/{name}.{ext}" for name in names]
-
-
-def figure_captions(names):
-    """The captions of the job's figures, by name (Snakemake's report shows them all with each
-    figure of the job)."""
-    return {name: rst_text(STUDY.figure(name).caption) for name in names}
-
-
 for sweep_name in STUDY.sweeps:
     names = STUDY.sweep_figures(sweep_name)
     if not names:

@@ -3,19 +3,6 @@
 # the energy and equation balances of every case, each with its tolerance and verdict
 # (validation/crosscheck.py), and their figures (elastokin.plotting). The sizes of the studies
 # are the study's `report.validation` (config/README.md).
-import hashlib
-
-from elastokin.plotting import VALIDATION_FIGURES
-
-
-def validation_source():
-    """SHA-256 of validation/*.py: a change to the cross-check reruns the validation targets."""
-    h = hashlib.sha256()
-    for path in sorted((Path(workflow.basedir) / "validation").glob("*.py")):
-        h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
-    return h.hexdigest()
-
-
 VALIDATION = STUDY.report.get("validation") or {}
 # The fixed-pose and convergence studies need no case: scheduled first, they and their figures
 # are done while the cases run instead of waiting at the end of the study with the report; the
@@ -34,22 +21,6 @@ VALIDATION_TARGETS = [
         "results/validation/{name}.{ext}", name=VALIDATION_FIGURES, ext=("png", "svg")
     ),
 ]
-
-
-def validation_figure_inputs(names):
-    """The datasets the validation figures ``names`` are drawn from, by source; the energy
-    balance figure also reads the balances' tolerance."""
-    inputs = {}
-    for name in names:
-        source = VALIDATION_FIGURES[name]["source"]
-        if source == "base_case":
-            inputs |= {
-                "base_case": case_path(ek.BASE),
-                "balances": VALIDATION_DATA["balances"],
-            }
-        else:
-            inputs[source] = VALIDATION_DATA[source]
-    return inputs
 
 
 rule validation_opensees:
