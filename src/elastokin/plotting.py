@@ -622,15 +622,19 @@ VALIDATION_KINDS = {"opensees_frequencies": opensees_frequencies,
                     "energy_balance": energy_balance}
 
 
+def _check_validation_figure(name: str) -> None:
+    if name not in VALIDATION_KINDS:
+        raise ValueError(f"validation figure: expected one of {', '.join(VALIDATION_KINDS)}, "
+                         f"got {name!r}")
+
+
 def draw_validation_figure(name: str, dataset, png, svg=None, dpi: int = 150, **options):
     """Draw validation figure ``name`` (:data:`VALIDATION_FIGURES`) from its dataset (or path)
     into ``png`` (and ``svg``); ``options`` go to the drawing function (``tolerance`` of
     ``energy_balance``). Returns the paths written."""
     from .dataset import read_dataset
 
-    if name not in VALIDATION_KINDS:
-        raise ValueError(f"validation figure: expected one of {', '.join(VALIDATION_KINDS)}, "
-                         f"got {name!r}")
+    _check_validation_figure(name)
     (axes_style, context) = _style()
     import matplotlib.pyplot as plt
 
@@ -652,10 +656,8 @@ def draw_validation_figures(names, datasets: dict, pngs, svgs=None, dpi: int = 1
     from .dataset import read_dataset
 
     names = list(names)
-    unknown = [n for n in names if n not in VALIDATION_KINDS]
-    if unknown:
-        raise ValueError(f"validation figure: expected one of {', '.join(VALIDATION_KINDS)}, "
-                         f"got {unknown[0]!r}")
+    for name in names:
+        _check_validation_figure(name)
     sources = {VALIDATION_FIGURES[n]["source"] for n in names}
     missing = sorted(sources - set(datasets))
     if missing:
