@@ -9,6 +9,7 @@ import re
 
 import numpy as np
 import pytest
+from test_trajectory import FD_TOL, d1, d2
 
 from elastokin.errors import ConfigError, WorkspaceError
 from elastokin.kinematics import (
@@ -20,10 +21,7 @@ from elastokin.kinematics import (
     rps_constraint_residual,
     wrench_matrix,
 )
-from elastokin.trajectory import PoseHistory, angular_rates, circle, rotation_matrix
-
-H = 1e-3  # finite-difference step, s
-FD_TOL = 1e-7
+from elastokin.trajectory import _pose_history, circle
 
 # Reference geometry G1 (reference-geometry.md), built from its formula.
 BASE_RADIUS = 0.50  # R_b, m
@@ -67,14 +65,6 @@ def whole_circle(n=721):
     return reference_circle(np.linspace(0.0, np.pi, n))
 
 
-def d1(f, t):
-    return (-f(t + 2 * H) + 8 * f(t + H) - 8 * f(t - H) + f(t - 2 * H)) / (12 * H)
-
-
-def d2(f, t):
-    return (-f(t + 2 * H) + 16 * f(t + H) - 30 * f(t) + 16 * f(t - H) - f(t - 2 * H)) / (12 * H**2)
-
-
 def wavy_poses(t):
     """A general smooth pose history (all six coordinates moving) with exact rates."""
     p0, ap, wp = np.array(CENTER), np.array([0.03, 0.04, 0.02]), np.array([1.3, 2.1, 1.7])
@@ -85,17 +75,8 @@ def wavy_poses(t):
     acceleration = -ap * wp**2 * np.sin(phase)
     phase = np.multiply.outer(t, wa) + 1.1
     angles = a0 + aa * np.sin(phase)
-    omega, omega_dot = angular_rates(angles, aa * wa * np.cos(phase), -aa * wa**2 * np.sin(phase))
-    return PoseHistory(
-        time=t,
-        position=position,
-        velocity=velocity,
-        acceleration=acceleration,
-        angles=angles,
-        rotation=rotation_matrix(angles),
-        angular_velocity=omega,
-        angular_acceleration=omega_dot,
-    )
+    return _pose_history(t, position, velocity, acceleration, angles, aa * wa * np.cos(phase),
+                         -aa * wa**2 * np.sin(phase))
 
 
 def test_geometry_matches_the_reference_table():
