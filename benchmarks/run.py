@@ -31,9 +31,9 @@ import numpy as np
 import scipy
 
 import elastokin
-from elastokin import solver
-from elastokin.modal import natural_frequencies
-from elastokin.newmark import MatrixStep, Rayleigh, integrate
+from elastokin.solve import case as solver
+from elastokin.solve.modal import natural_frequencies
+from elastokin.solve.newmark import MatrixStep, Rayleigh, integrate
 
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT / "config" / "reference.yaml"
@@ -85,7 +85,7 @@ def newmark_rate(overrides=(), n_steps=1000, repeat=5) -> float:
 def modal_time(overrides=(), n_modes=10, repeat=20) -> float:
     """Seconds for the lowest ``n_modes`` natural frequencies at one pose: assembling the
     banded M_q, K_q and solving (dense below ``modal.DENSE_LIMIT`` DOF, sparse above), as
-    ``simulate`` does (:func:`elastokin.solver.frequencies_at`)."""
+    ``simulate`` does (:func:`elastokin.solve.case.frequencies_at`)."""
     _, asm, _ = prepared(overrides, 2)
     t = np.zeros(1)
     return median_time(lambda: solver.frequencies_at(asm, [0], n_modes, t), repeat)
@@ -105,14 +105,14 @@ _FIRST_RUN = """
 import time
 start = time.perf_counter()
 import numpy as np
-from elastokin import solver
+from elastokin.solve import case as solver
 import elastokin
 case = elastokin.load_case({config!r}, ["trajectory.duration=0.002", "modal.n_instants=2"])
 poses = solver.nominal_motion(case, case.integration.time_step * np.arange(11))
 asm = solver.build_assembler(case, poses, solver.limb_kinematics(case, poses)[0])
 solver.frequencies_at(asm, [0], 10, np.zeros(1))
 u0 = np.zeros(asm.n_dof)
-from elastokin.newmark import integrate
+from elastokin.solve.newmark import integrate
 integrate(lambda k: asm.step(k), 10, case.integration.time_step, u0, u0)
 print(time.perf_counter() - start)
 """
@@ -207,7 +207,7 @@ def main(argv=None) -> int:
         out["scaling_hermite5"] = scaling("hermite5")
         out["scaling_hermite3"] = scaling("hermite3")
     try:
-        from validation.opensees_model import benchmark_against_opensees
+        from elastokin.validation.opensees_bench import benchmark_against_opensees
     except ImportError as exc:
         out["opensees"] = f"not run: {exc}"
     else:
@@ -254,5 +254,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, str(ROOT))
     sys.exit(main())

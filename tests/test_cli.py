@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from elastokin.cli import main
-from elastokin.dataset import read_dataset
+from elastokin.io.netcdf import read_dataset
 
 REFERENCE = Path(__file__).parents[1] / "config" / "reference.yaml"
 SHORT = ["--set", "trajectory.duration=0.02", "--set", "integration.time_step=1e-3",

@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from elastokin.config import read_settings
-from elastokin.convergence import mesh_study, observed_order, time_step_study
+from elastokin.model.config import read_settings
+from elastokin.solve.convergence import mesh_study, observed_order, time_step_study
 
 SETTINGS = read_settings(Path(__file__).parents[1] / "config" / "reference.yaml")
 

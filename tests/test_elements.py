@@ -1,4 +1,4 @@
-"""Tests of the beam elements (:mod:`elastokin.elements`).
+"""Tests of the beam elements (:mod:`elastokin.fe.elements`).
 
 Each physics test states its source of truth. The beam mimics a link of the robot: a solid steel
 rod, E = 206 GPa, G = 70 GPa, rho = 7850 kg/m^3, radius 20 mm, length 0.3 m.
@@ -12,17 +12,15 @@ import scipy.linalg as sla
 from numpy.polynomial import polynomial as npoly
 from scipy.optimize import brentq
 
-from elastokin.elements import (
+from elastokin.errors import ConfigError
+from elastokin.fe.elements import (
     BeamProperties,
     element_matrices,
     layout,
-    recovery_scale,
     reference_matrices,
     scale_factors,
-    shape_functions,
-    strain_recovery,
 )
-from elastokin.errors import ConfigError
+from elastokin.fe.recovery import recovery_scale, shape_functions, strain_recovery
 
 KINDS = ("hermite3", "hermite5")
 E, G, RHO, RADIUS, LENGTH = 206e9, 70e9, 7850.0, 0.02, 0.3

@@ -15,11 +15,12 @@ import numpy as np
 import pytest
 
 import elastokin
-from elastokin import kernels, solver
-from elastokin.arrow import ArrowMatrix, BandedArrow, lower_band
 from elastokin.errors import SingularConfigurationError
-from elastokin.modal import DENSE_LIMIT, natural_frequencies
-from elastokin.newmark import MatrixStep, Rayleigh, integrate
+from elastokin.fe import kernels
+from elastokin.fe.arrow import ArrowMatrix, BandedArrow, lower_band
+from elastokin.solve import case as solver
+from elastokin.solve.modal import DENSE_LIMIT, natural_frequencies
+from elastokin.solve.newmark import MatrixStep, Rayleigh, integrate
 
 REFERENCE = Path(__file__).parents[1] / "config" / "reference.yaml"
 

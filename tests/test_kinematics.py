@@ -12,7 +12,7 @@ import pytest
 from test_trajectory import FD_TOL, d1, d2
 
 from elastokin.errors import ConfigError, WorkspaceError
-from elastokin.kinematics import (
+from elastokin.model.kinematics import (
     LimbKinematics,
     WorkspaceReport,
     check_workspace,
@@ -21,7 +21,7 @@ from elastokin.kinematics import (
     rps_constraint_residual,
     wrench_matrix,
 )
-from elastokin.trajectory import _pose_history, circle
+from elastokin.model.trajectory import _pose_history, circle
 
 # Reference geometry G1 (reference-geometry.md), built from its formula.
 BASE_RADIUS = 0.50  # R_b, m

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from elastokin.errors import SingularConfigurationError
-from elastokin.modal import natural_frequencies
+from elastokin.solve.modal import natural_frequencies
 
 
 def spring_chain(n, k=1e3, m=2.0):

@@ -8,8 +8,8 @@ accurate, so halving the step divides the error by about 4.
 import numpy as np
 import pytest
 
-from elastokin.arrow import ArrowMatrix
-from elastokin.newmark import energy_balance, integrate
+from elastokin.fe.arrow import ArrowMatrix
+from elastokin.solve.newmark import energy_balance, integrate
 
 m, k = 2.0, 800.0                      # kg, N/m → ω = 20 rad/s
 w = np.sqrt(k / m)
@@ -125,7 +125,7 @@ def test_newmark_on_arrow_matrices_equals_dense():
 
 
 def test_rayleigh_damping_equals_explicit_damping_matrix():
-    from elastokin.newmark import Rayleigh
+    from elastokin.solve.newmark import Rayleigh
 
     rng = np.random.default_rng(4)
     X = rng.normal(size=(4, 4))

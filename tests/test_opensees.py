@@ -24,26 +24,20 @@ Tolerances (relative; each is stated where it is used, with its reason):
 
 from __future__ import annotations
 
-import importlib
-import sys
 from functools import cache
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-try:                                       # `validation` is a top-level package of the repo
-    importlib.import_module("validation.opensees_model")
-except ImportError:                        # run as plain `pytest`: the repo root is not on sys.path
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from validation import opensees_model as vm
+from elastokin.validation import opensees_model as vm
 
 try:
     vm.import_opensees()
 except ImportError as exc:  # pragma: no cover - depends on the machine
     pytest.skip(f"OpenSeesPy cannot be imported here: {exc}", allow_module_level=True)
 
-from elastokin import modal, newmark, solver
+from elastokin.solve import case as solver
+from elastokin.solve import modal, newmark
 
 CIRCLE = tuple(vm.CIRCLE_POSES)          # home (t = 0) and 2t = π/2, π, 3π/2 of the circle
 # Beyond the issue: a pose off the circle with all three angles non-zero, where the platform's

@@ -4,8 +4,11 @@ wherever it has several lines, into a PNG and an SVG."""
 import pytest
 from test_study import fake_case
 
-from elastokin import plotting
-from elastokin.study import BASE, Figure, Parameter, Sweep, combine_sweep, indicator_table
+from elastokin.present import figures as plotting
+from elastokin.study.figures import Figure
+from elastokin.study.indicators import indicator_table
+from elastokin.study.spec import BASE, Parameter, Sweep
+from elastokin.study.sweeps import combine_sweep
 
 
 def mass_sweep():

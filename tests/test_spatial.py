@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from elastokin.spatial import cross
+from elastokin.model.spatial import cross
 
 
 @pytest.mark.parametrize("shape_a, shape_b", [((3,), (3,)), ((7, 3), (3,)), ((4, 5, 3), (5, 3)),

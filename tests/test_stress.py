@@ -4,9 +4,9 @@
 import numpy as np
 import pytest
 
-from elastokin.assembly import link_model
-from elastokin.elements import BeamProperties, layout, scale_factors
-from elastokin.stress import equivalent_stress
+from elastokin.fe.assembly import link_model
+from elastokin.fe.elements import BeamProperties, layout, scale_factors
+from elastokin.solve.stress import equivalent_stress
 
 E, G, rho, r, L = 206e9, 70e9, 7850.0, 0.02, 0.3
 PROPS = BeamProperties.solid_circle(E, G, rho, r)

@@ -13,25 +13,22 @@ import xarray as xr
 import yaml
 
 from elastokin import ConfigError
-from elastokin.study import (
+from elastokin.provenance import source_digest
+from elastokin.quantities import format_quantity
+from elastokin.study.checks import Check, Claim, trend
+from elastokin.study.claims import evaluate_claims
+from elastokin.study.indicators import dynamic_share, indicator_table
+from elastokin.study.paper import PAPER_CLAIMS
+from elastokin.study.spec import (
     BASE,
     DEFAULT_CLAIM_OPTIONS,
-    PAPER_CLAIMS,
-    Check,
-    Claim,
     Sweep,
     build_study,
     case_name,
-    combine_sweep,
-    dynamic_share,
-    evaluate_claims,
-    format_quantity,
     format_value,
-    indicator_table,
     load_study,
-    source_digest,
-    trend,
 )
+from elastokin.study.sweeps import combine_sweep
 
 ROOT = Path(__file__).parents[1]
 CONFIG = ROOT / "config"
@@ -64,7 +61,7 @@ def fake_case(displacement=1e-5, velocity=1e-6, acceleration=1e-7, stress=(5e6, 
 
 
 def one_dim_sweep(key, name, values, cases=None):
-    from elastokin.study import Parameter
+    from elastokin.study.spec import Parameter
 
     cases = cases or [f"{name}-{v}" for v in values]
     return Sweep(name=name, mode="zip", cases=tuple(cases),
@@ -160,8 +157,8 @@ def test_source_digest_separates_the_stages():
 # ---- sweep datasets --------------------------------------------------------------------------
 
 def test_product_sweep_is_a_grid_of_plain_coordinates(tmp_path):
-    from elastokin.dataset import read_dataset, write_dataset
-    from elastokin.study import Parameter
+    from elastokin.io.netcdf import read_dataset, write_dataset
+    from elastokin.study.spec import Parameter
 
     p = Parameter("materials.platform", "platform_material", ("steel", "aluminium"))
     q = Parameter("materials.links", "link_material", ("steel", "aluminium", "copper"))
@@ -294,7 +291,7 @@ def test_claims_follow_the_measured_trends():
 
 
 def materials_table(f1, displacement=lambda p, lk: 1e-5, stress=lambda p, lk: (5e6, 4e6)):
-    from elastokin.study import Parameter
+    from elastokin.study.spec import Parameter
 
     names = ("steel", "aluminium", "copper")
     p = Parameter("materials.platform", "platform_material", names)
@@ -372,7 +369,7 @@ def test_format_quantity():
 
 
 def test_run_study_without_snakemake(tmp_path):
-    from elastokin.study import run_study
+    from elastokin.pipeline import run_study
 
     out = run_study(CONFIG / "tiny.yaml", tmp_path / "results", n_jobs=1, figures=False,
                     report=False)

@@ -13,9 +13,10 @@ import pytest
 import xarray as xr
 
 import elastokin
-from elastokin import solver
-from elastokin.dataset import read_dataset, to_dataset, write_dataset
-from elastokin.modal import natural_frequencies
+from elastokin.io.netcdf import read_dataset, write_dataset
+from elastokin.solve import case as solver
+from elastokin.solve.dataset import to_dataset
+from elastokin.solve.modal import natural_frequencies
 
 REFERENCE = Path(__file__).parents[1] / "config" / "reference.yaml"
 HOME = ["trajectory.kind=constant", "trajectory.constant.position=[0.95, -0.15, 0.0]",
@@ -163,7 +164,7 @@ def test_netcdf_round_trip_is_identical(short_case, tmp_path):
         assert "long_name" in var.attrs, name
         if var.dtype.kind == "f":
             assert "units" in var.attrs, name
-    assert elastokin.build_case(elastokin.config.load_yaml(ds.attrs["configuration"])).name \
+    assert elastokin.build_case(elastokin.model.config.load_yaml(ds.attrs["configuration"])).name \
         == case.name
 
 
@@ -190,7 +191,7 @@ def test_energy_balance_of_the_moving_robot_closes_at_second_order():
 
 def test_structured_step_equals_the_assembled_matrices():
     # the fused, matrix-free step of the integrator against the explicitly assembled M, K, Q
-    from elastokin.newmark import MatrixStep, Rayleigh
+    from elastokin.solve.newmark import MatrixStep, Rayleigh
 
     case = elastokin.load_case(REFERENCE, ["trajectory.duration=0.01",
                                            "integration.time_step=1e-3", "modal.n_instants=2"])

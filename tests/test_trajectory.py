@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from elastokin.errors import ConfigError
-from elastokin.trajectory import (
+from elastokin.model.trajectory import (
     PoseHistory,
     angular_rates,
     circle,

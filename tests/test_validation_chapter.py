@@ -8,22 +8,17 @@ rate is that rate.
 """
 
 import ast
-import importlib
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 
-try:                                       # `validation` is a top-level package of the repo
-    importlib.import_module("validation.crosscheck")
-except ImportError:                        # run as plain `pytest`: the repo root is not on sys.path
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from elastokin.config import read_settings
-from elastokin.dataset import read_dataset, write_dataset
-from validation import crosscheck as cc
-from validation import opensees_model as vm
+from elastokin.io.netcdf import read_dataset, write_dataset
+from elastokin.model.config import read_settings
+from elastokin.validation import convergence as cv
+from elastokin.validation import crosscheck as cc
+from elastokin.validation import opensees_model as vm
 
 ROOT = Path(__file__).parents[1]
 SETTINGS = read_settings(ROOT / "config" / "reference.yaml")
@@ -76,21 +71,21 @@ def test_general_pose_is_that_of_the_opensees_tests():
 def test_asymptotic_order_recovers_a_rate_and_stops_at_round_off():
     h = 1.0 / np.array([1, 2, 4, 8, 16, 32])
     exact = 2.0 + 0.3 * h**4
-    assert cc.asymptotic_order(h, exact, floor=1e-14) == (pytest.approx(4.0, abs=1e-9), 5)
+    assert cv.asymptotic_order(h, exact, floor=1e-14) == (pytest.approx(4.0, abs=1e-9), 5)
     noisy = exact + np.array([0, 0, 0, 0, 0, 5e-5])      # "round-off" above the last difference
-    p, n = cc.asymptotic_order(h, noisy, floor=1e-14)
+    p, n = cv.asymptotic_order(h, noisy, floor=1e-14)
     assert n == 4 and p == pytest.approx(4.0, abs=1e-9)
-    p, n = cc.asymptotic_order(h, np.full(6, 2.0), floor=1e-14)
+    p, n = cv.asymptotic_order(h, np.full(6, 2.0), floor=1e-14)
     assert np.isnan(p) and n == 0
 
 
 def test_check_verdicts():
     nan = float("nan")
-    assert cc.Check("q", "", "order", 4.0, 3.5, 4.5, "1", "").verdict == "pass"
-    assert cc.Check("q", "", "order", 3.0, 3.5, 4.5, "1", "").verdict == "fail"
-    assert cc.Check("q", "", "spread", 1e-12, nan, 1e-9, "1", "").verdict == "pass"
-    assert cc.Check("q", "", "order", nan, 3.5, 4.5, "1", "").verdict == "fail"
-    assert cc.Check("q", "", "order", 0.7, nan, nan, "1", "").verdict == "info"
+    assert cv.Check("q", "", "order", 4.0, 3.5, 4.5, "1", "").verdict == "pass"
+    assert cv.Check("q", "", "order", 3.0, 3.5, 4.5, "1", "").verdict == "fail"
+    assert cv.Check("q", "", "spread", 1e-12, nan, 1e-9, "1", "").verdict == "pass"
+    assert cv.Check("q", "", "order", nan, 3.5, 4.5, "1", "").verdict == "fail"
+    assert cv.Check("q", "", "order", 0.7, nan, nan, "1", "").verdict == "info"
 
 
 def _case_like(first_step_residual, later_residual, energy):
@@ -105,15 +100,15 @@ def _case_like(first_step_residual, later_residual, energy):
 def test_balances_leave_out_the_quasi_static_start():
     ok = _case_like(1e-4, 1e-12, 6e-8)          # the first step is not an equilibrium: not checked
     bad = _case_like(0.0, 1e-9, 2e-5)
-    ds = cc.balance_summary([ok, bad], ["ok", "bad"])
+    ds = cv.balance_summary([ok, bad], ["ok", "bad"])
     assert list(ds["case"].values) == ["ok", "bad"]
     assert list(ds["equation_verdict"].values) == ["pass", "fail"]
     assert list(ds["energy_verdict"].values) == ["pass", "fail"]
     assert float(ds["first_step_equation_residual"].sel(case="ok")) == 1e-4
     assert float(ds["max_equation_residual"].sel(case="ok")) == 1e-12
     assert float(ds["time_step"].sel(case="ok")) == pytest.approx(1e-3)
-    assert ds.attrs["energy_tolerance"] == cc.ENERGY_TOLERANCE == 1e-5
-    assert ds.attrs["equation_tolerance"] == cc.EQUATION_TOLERANCE == 1e-10
+    assert ds.attrs["energy_tolerance"] == cv.ENERGY_TOLERANCE == 1e-5
+    assert ds.attrs["equation_tolerance"] == cv.EQUATION_TOLERANCE == 1e-10
 
 
 def _every_variable_is_labelled(ds):
@@ -153,8 +148,8 @@ def test_opensees_crosscheck_rows_pass_and_round_trip(opensees):
 @pytest.fixture(scope="module")
 def convergence(tmp_path_factory):
     d = tmp_path_factory.mktemp("convergence")
-    mesh = cc.mesh_convergence(SETTINGS, element_counts=(1, 2, 4, 8))
-    steps = cc.time_step_convergence(SETTINGS, time_steps=(2e-3, 1e-3, 5e-4, 2.5e-4),
+    mesh = cv.mesh_convergence(SETTINGS, element_counts=(1, 2, 4, 8))
+    steps = cv.time_step_convergence(SETTINGS, time_steps=(2e-3, 1e-3, 5e-4, 2.5e-4),
                                      duration=0.1)
     return (mesh, write_dataset(mesh, d / "mesh.nc"), steps,
             write_dataset(steps, d / "time_step.nc"))
@@ -175,7 +170,7 @@ def test_convergence_checks_pass_at_the_theorys_orders(convergence):
 def test_validation_figures_have_labelled_axes_and_legends(opensees, convergence, tmp_path):
     from test_study import fake_case
 
-    from elastokin import plotting
+    from elastokin.present import validation_figures as plotting
 
     _, opensees_path = opensees
     _, mesh_path, _, steps_path = convergence
@@ -215,11 +210,11 @@ def test_validation_figures_have_labelled_axes_and_legends(opensees, convergence
 
 
 def test_report_chapter_shows_every_table(opensees, convergence, tmp_path):
-    from elastokin.report import validation_context
+    from elastokin.present.report.validation import validation_context
 
     _, opensees_path = opensees
     _, mesh_path, _, steps_path = convergence
-    balances = write_dataset(cc.balance_summary([_case_like(1e-4, 1e-12, 6e-8)], ["base"]),
+    balances = write_dataset(cv.balance_summary([_case_like(1e-4, 1e-12, 6e-8)], ["base"]),
                              tmp_path / "balances.nc")
     chapter = validation_context({"opensees": opensees_path, "mesh": mesh_path,
                                   "time_step": steps_path, "balances": balances})

@@ -13,9 +13,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from elastokin.dataset import read_dataset
-from elastokin.plotting import VALIDATION_FIGURES
-from elastokin.study import load_study
+from elastokin.io.netcdf import read_dataset
+from elastokin.present.validation_figures import VALIDATION_FIGURES
+from elastokin.study.spec import load_study
 
 ROOT = Path(__file__).parents[1]
 TINY = ROOT / "config" / "tiny.yaml"

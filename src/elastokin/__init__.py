@@ -3,39 +3,44 @@
 >>> import elastokin
 >>> case = elastokin.load_case("config/reference.yaml", ["section.radius=0.002"])  # doctest: +SKIP
 >>> ds = elastokin.run(case, "case.nc")                                           # doctest: +SKIP
+
+The package's folders are the parts of the model, each depending only on those before it:
+
+* ``model/``: the robot and its motion (configuration, materials, mechanism, trajectory,
+  kinematics);
+* ``fe/``: beam finite elements, their assembly into the structure of a pose, block-arrow linear
+  algebra and its compiled kernels;
+* ``solve/``: Newmark integration, modal analysis, stress recovery, the case solver and its
+  dataset;
+* ``study/``: study specification, sweeps, trend indicators and claims;
+* ``validation/``: cross-checks against OpenSeesPy and the convergence and balance checks;
+* ``present/``: figures and the report, from datasets and tables only;
+* ``io/`` and the modules :mod:`elastokin.quantities`, :mod:`elastokin.errors`: shared by all.
+
+The names below are imported when first used, so ``import elastokin`` stays light.
 """
 
-__version__ = "0.1.0"
-
-from .config import Case, build_case, load_case
-from .errors import (
-    ConfigError,
-    ElastokinError,
-    SingularConfigurationError,
-    WorkspaceError,
-)
+from ._version import __version__
+from .errors import ConfigError, ElastokinError, SingularConfigurationError, WorkspaceError
 
 __all__ = [
     "Case", "ConfigError", "ElastokinError", "SingularConfigurationError", "WorkspaceError",
-    "build_case", "load_case", "run", "simulate",
+    "__version__", "build_case", "load_case", "run", "run_study", "simulate",
 ]
 
+_LAZY = {
+    "Case": "elastokin.model.config",
+    "build_case": "elastokin.model.config",
+    "load_case": "elastokin.model.config",
+    "simulate": "elastokin.solve.case",
+    "run": "elastokin.solve.run",
+    "run_study": "elastokin.pipeline",
+}
 
-def simulate(case, progress=None):
-    """Simulate ``case``; see :func:`elastokin.solver.simulate`."""
-    from .solver import simulate as _simulate
 
-    return _simulate(case, progress=progress)
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
 
-
-def run(case, output=None, progress=None):
-    """Simulate ``case`` (a :class:`Case` or a path to its YAML file) and return its dataset;
-    also write it atomically to ``output`` (netCDF) when given."""
-    from .dataset import to_dataset, write_dataset
-
-    if not isinstance(case, Case):
-        case = load_case(case)
-    ds = to_dataset(case, simulate(case, progress=progress))
-    if output is not None:
-        write_dataset(ds, output)
-    return ds
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'elastokin' has no attribute {name!r}")

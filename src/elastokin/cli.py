@@ -13,7 +13,7 @@ import warnings
 
 import numpy as np
 
-from . import __version__
+from ._version import __version__
 from .errors import ElastokinError
 
 
@@ -62,9 +62,10 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _run(args) -> None:
-    from .config import load_case
-    from .dataset import to_dataset, write_dataset
-    from .solver import ModelValidityWarning, simulate
+    from .io.netcdf import write_dataset
+    from .model.config import load_case
+    from .solve.case import ModelValidityWarning, simulate
+    from .solve.dataset import to_dataset
 
     case = load_case(args.config, args.overrides)
     n_steps = case.integration.n_steps(case.trajectory.duration)
@@ -83,8 +84,8 @@ def _run(args) -> None:
 
 
 def _modes(args) -> None:
-    from .config import load_case
-    from .solver import build_assembler, frequencies_at, limb_kinematics, nominal_motion
+    from .model.config import load_case
+    from .solve.case import build_assembler, frequencies_at, limb_kinematics, nominal_motion
 
     case = load_case(args.config, args.overrides)
     n_modes = args.n_modes or case.modal.n_modes

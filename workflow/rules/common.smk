@@ -1,13 +1,14 @@
 # The study, built once from the validated configuration, the paths of its results and the
 # input functions of every rule. All the logic (case names, sweeps, indicators, claims) is in
-# elastokin.study; this file only asks it.
+# the package elastokin (elastokin.study); this file only asks it.
 import compileall
-import hashlib
 from pathlib import Path
 
-from elastokin import study as ek
-from elastokin.config import read_settings
-from elastokin.plotting import VALIDATION_FIGURES
+import elastokin
+from elastokin import provenance
+from elastokin.model.config import read_settings
+from elastokin.present.validation_figures import VALIDATION_FIGURES
+from elastokin.study import spec as ek
 
 
 def study_config_dir():
@@ -25,10 +26,11 @@ def study_config_dir():
 # Byte-compile the package once, here: every job is a new Python process, and where Python
 # does not write its bytecode cache itself (PYTHONDONTWRITEBYTECODE, common in containers) each
 # would compile the package's source again (~0.25 s a job). A read-only install stays as it is.
-compileall.compile_dir(Path(ek.__file__).parent, quiet=2)
+compileall.compile_dir(Path(elastokin.__file__).parent, quiet=2)
 
 STUDY = ek.build_study(config, study_config_dir())
-SOURCE = {part: ek.source_digest(part) for part in ek.SOURCE_PARTS}
+# the source digest of each stage: a change to the code of a stage reruns what it made
+SOURCE = {part: provenance.source_digest(part) for part in provenance.STAGES}
 
 
 wildcard_constraints:
@@ -60,16 +62,6 @@ def figure_captions(names):
     """The captions of the job's figures, by name (Snakemake's report shows them all with each
     figure of the job)."""
     return {name: rst_text(STUDY.figure(name).caption) for name in names}
-
-
-def validation_source():
-    """SHA-256 of validation/*.py: a change to the cross-check reruns the validation targets."""
-    h = hashlib.sha256()
-    for path in sorted((Path(workflow.basedir) / "validation").glob("*.py")):
-        for part in (path.name.encode(), path.read_bytes()):
-            h.update(part)
-            h.update(b"\0")
-    return h.hexdigest()
 
 
 def validation_figure_inputs(names):

@@ -1,14 +1,13 @@
 # The report's validation chapter: elastokin against OpenSeesPy at fixed poses
 # (frequencies, statics, matrices, a transient), the mesh and time-step convergence studies and
 # the energy and equation balances of every case, each with its tolerance and verdict
-# (validation/crosscheck.py), and their figures (elastokin.plotting). The sizes of the studies
+# (elastokin.validation), and their figures (elastokin.present.validation_figures). The sizes of the studies
 # are the study's `report.validation` (config/README.md).
 VALIDATION = STUDY.report.get("validation") or {}
 # The fixed-pose and convergence studies need no case: scheduled first, they and their figures
 # are done while the cases run instead of waiting at the end of the study with the report; the
 # balances and the energy balance figure, short, go before the figures of the last sweeps.
 VALIDATION_PRIORITY = 10
-VALIDATION_SOURCE = validation_source()
 VALIDATION_DATA = {
     "opensees": "results/validation/opensees.nc",
     "mesh": "results/validation/mesh_convergence.nc",
@@ -33,8 +32,7 @@ rule validation_opensees:
     params:
         settings=STUDY.base_settings,
         opensees=VALIDATION.get("opensees") or {},
-        source=SOURCE["solver"],
-        validation=VALIDATION_SOURCE,
+        source=SOURCE["validation"],
     script:
         "../scripts/validation_opensees.py"
 
@@ -50,8 +48,7 @@ rule validation_mesh:
         study="mesh",
         settings=STUDY.base_settings,
         sizes=VALIDATION.get("element_counts"),
-        source=SOURCE["solver"],
-        validation=VALIDATION_SOURCE,
+        source=SOURCE["validation"],
     script:
         "../scripts/validation_convergence.py"
 
@@ -67,8 +64,7 @@ rule validation_time_step:
         study="time_step",
         settings=STUDY.base_settings,
         sizes=VALIDATION.get("time_steps"),
-        source=SOURCE["solver"],
-        validation=VALIDATION_SOURCE,
+        source=SOURCE["validation"],
     script:
         "../scripts/validation_convergence.py"
 
@@ -84,8 +80,7 @@ rule validation_balances:
     threads: 1
     params:
         cases=list(STUDY.cases),
-        source=SOURCE["study"],
-        validation=VALIDATION_SOURCE,
+        source=SOURCE["validation"],
     script:
         "../scripts/validation_balances.py"
 

@@ -1,6 +1,8 @@
 """Adapter of rule claims: test the paper's claims on the indicator table."""
 
-from elastokin.study import evaluate_claims, logged, read_table, write_claims
+from elastokin.io.log import logged
+from elastokin.io.tables import read_table
+from elastokin.study.claims import evaluate_claims, write_claims
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 

@@ -1,8 +1,8 @@
 """Adapter of the figure rules: draw the figures of one sweep (PNG and SVG) from its sweep
 dataset and indicator table."""
 
-from elastokin.plotting import draw_figures
-from elastokin.study import logged
+from elastokin.io.log import logged
+from elastokin.present.figures import draw_figures
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 

@@ -2,7 +2,8 @@
 
 import pandas as pd
 
-from elastokin.study import logged, read_table, write_table
+from elastokin.io.log import logged
+from elastokin.io.tables import read_table, write_table
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 

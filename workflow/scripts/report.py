@@ -1,7 +1,7 @@
 """Adapter of rule report: the HTML and PDF report from the results."""
 
-from elastokin.report import write_report
-from elastokin.study import logged
+from elastokin.io.log import logged
+from elastokin.present.report.document import write_report
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 

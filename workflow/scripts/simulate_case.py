@@ -1,6 +1,7 @@
 """Adapter of rule simulate_case: simulate one case from its settings into its dataset."""
 
-from elastokin.study import logged, run_case
+from elastokin.io.log import logged
+from elastokin.solve.run import run_case
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 

@@ -1,8 +1,12 @@
 """Adapter of rule sweep: concatenate a sweep's case datasets along its parameters and write the
 dataset and its trend indicators."""
 
-from elastokin.dataset import write_dataset
-from elastokin.study import Sweep, combine_sweep, indicator_table, logged, write_table
+from elastokin.io.log import logged
+from elastokin.io.netcdf import write_dataset
+from elastokin.io.tables import write_table
+from elastokin.study.indicators import indicator_table
+from elastokin.study.spec import Sweep
+from elastokin.study.sweeps import combine_sweep
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 

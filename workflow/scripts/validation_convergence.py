@@ -1,24 +1,19 @@
 """Adapter of rules validation_mesh and validation_time_step: a convergence study of the base
 case with its observed orders and checks."""
 
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the repository (validation/)
-
-from elastokin.dataset import write_dataset
-from elastokin.study import logged
-from validation import crosscheck
+from elastokin.io.log import logged
+from elastokin.io.netcdf import write_dataset
+from elastokin.validation import convergence
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 
 with logged(smk.log[0]):
     if smk.params.study == "mesh":
-        counts = smk.params.sizes or crosscheck.DEFAULTS["element_counts"]
-        ds = crosscheck.mesh_convergence(smk.params.settings, counts)
+        counts = smk.params.sizes or convergence.DEFAULTS["element_counts"]
+        ds = convergence.mesh_convergence(smk.params.settings, counts)
     else:
-        steps = smk.params.sizes or crosscheck.DEFAULTS["time_steps"]
-        ds = crosscheck.time_step_convergence(smk.params.settings, steps)
+        steps = smk.params.sizes or convergence.DEFAULTS["time_steps"]
+        ds = convergence.time_step_convergence(smk.params.settings, steps)
     write_dataset(ds, smk.output[0])
     for i in range(ds.sizes["check"]):
         print(f"{ds.check_verdict.values[i]:5s} {ds.check_quantity.values[i]} "

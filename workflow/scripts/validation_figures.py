@@ -1,9 +1,9 @@
 """Adapter of the validation figure rules: draw validation figures (PNG and SVG) from their
 datasets."""
 
-from elastokin.dataset import read_dataset
-from elastokin.plotting import draw_validation_figures
-from elastokin.study import logged
+from elastokin.io.log import logged
+from elastokin.io.netcdf import read_dataset
+from elastokin.present.validation_figures import draw_validation_figures
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 

@@ -1,19 +1,15 @@
 """Adapter of rule validation_opensees: elastokin against OpenSeesPy at fixed poses."""
 
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the repository (validation/)
-
-from elastokin.dataset import write_dataset
-from elastokin.study import logged
-from validation import crosscheck
+from elastokin.io.log import logged
+from elastokin.io.netcdf import write_dataset
+from elastokin.validation import crosscheck
+from elastokin.validation.opensees_model import import_opensees
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 
 with logged(smk.log[0]):
     try:
-        crosscheck.vm.import_opensees()
+        import_opensees()
     except ImportError as exc:
         raise SystemExit(f"validation_opensees: OpenSeesPy is needed for the cross-check "
                          f"(pip install 'openseespy>=3.7.1'): {exc}") from None

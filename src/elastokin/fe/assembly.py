@@ -1,0 +1,348 @@
+"""Assembly of the KED system of a flexible parallel robot (paper (7)–(13)).
+
+Each limb's flexible link runs from the cylinder exit C_m (clamped to the rigid oscillating rod:
+displacement and angle zero, curvature free) to the spherical joint S_m (curvature zero: no moment,
+no torque; angles free; displacement tied to the platform by paper (10),
+u_S = Δp + Δθ × (S_m − p)). The system coordinates are
+
+    h_q = [h_0, x_1, …, x_n],   h_0 = (Δp, Δθ) the platform's small displacement (fixed frame),
+
+with x_m the free DOF of link m in its local frame, ordered field by field (torsion, bending v,
+bending w, axial: :data:`FIELD_ORDER`; node by node within a field). The fields of a straight
+link do not couple, so in this order a link's block is block diagonal by field and banded with a
+half-bandwidth of 2 × (the field's DOF per node) − 1: 5 for ``hermite5``, 3 for ``hermite3``
+(node by node it would be 17 and 11). The matrices have the block-arrow shape of
+:mod:`elastokin.fe.arrow`.
+
+All elements of a link have the same length L_e = (L_m − l_o) / n_e, so the assembled link
+matrices are a diagonal scaling of reference matrices assembled once (see
+:func:`elastokin.fe.elements.scale_factors`): per step only the scale vectors, the tip transfer
+matrices T_m and the loads change, and everything is batched over the limbs.
+
+The scale factors are monomials in the element length, t_i = c_i L_e^(d_i + 1/2) and
+s_i = c'_i L_e^(d_i − p_f/2), so every block of a link's matrices is a short sum
+Σ_p L_e^p B_p over a handful of powers p (5 for the stiffness and 5 for the mass of
+``hermite5``). The blocks that the solver needs (the free DOF as a band, their coupling to the
+tip, the tip block) are stacked once for all powers, and c_M M_q + c_K K_q at any instant is one
+small matrix product, weights (n_l, P) @ stack (P, ·)
+(:meth:`elastokin.fe.system.SystemAssembler.combined`), returned as a
+:class:`~elastokin.fe.arrow.BandedArrow` for the banded solver.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property, lru_cache
+
+import numpy as np
+
+from ..model.spatial import cross
+from . import elements
+from .arrow import half_bandwidth, lower_band
+from .elements import BeamProperties
+from .recovery import strain_recovery
+
+STRAIN_ORDERS = {"axial_strain": 1, "curvature_v": 2, "curvature_w": 2, "twist_rate": 1}
+"""The strains recovered along a link and the derivative of the field each one is."""
+
+
+@dataclass(frozen=True, eq=False)
+class LinkModel:
+    """Reference matrices and DOF bookkeeping of one link of ``n_elements`` equal elements.
+
+    The full link vector ζ is node-major (node 0 at the cylinder exit, node n_e at the spherical
+    joint), with the element's node-DOF order. ``free`` are the indices that stay unknowns, in
+    field-major order (:func:`field_major`), ``tip`` the three displacement DOF at the
+    spherical joint (tied to the platform).
+    """
+
+    kind: str
+    n_elements: int
+    props: BeamProperties
+    dofs_per_node: int
+    M_hat: np.ndarray
+    K_hat: np.ndarray
+    free: np.ndarray
+    tip: np.ndarray
+    node_fraction: np.ndarray      # (n_nodes,) position of each node along the link, 0…1
+    station_fraction: np.ndarray   # (n_stations,) stress stations along the link, 0…1
+    recovery: dict                 # quantity -> (n_stations, N) reference recovery matrix
+
+    @property
+    def n_dof(self) -> int:
+        """Size of the full link vector."""
+        return self.M_hat.shape[0]
+
+    def tiled(self, per_node: np.ndarray) -> np.ndarray:
+        """A per-node-DOF array (..., dpn) repeated over the link's nodes: (..., N)."""
+        return np.tile(per_node, self.n_elements + 1)
+
+    @cached_property
+    def tables(self) -> SolverTables:
+        """The link's reference data for the solver kernels (built once per link model)."""
+        return solver_tables(self)
+
+    @cached_property
+    def sparse(self) -> dict:
+        """M̂ ("M"), K̂ ("K") and the strain recovery matrices (by quantity) as
+        ``scipy.sparse`` arrays, for products batched over many instants."""
+        import scipy.sparse
+
+        out = {"M": scipy.sparse.csr_array(self.M_hat), "K": scipy.sparse.csr_array(self.K_hat)}
+        out.update({q: scipy.sparse.csr_array(B) for q, B in self.recovery.items()})
+        return out
+
+
+#: The order of the fields in a link's free DOF: torsion, which does not couple to the platform
+#: (the spherical joint carries no torque), first; then the bending fields, whose last element
+#: couples; the axial field, whose last free DOF couples, last. The rows that couple to the
+#: platform then all lie in the last ~half of the block, and the Schur complement's forward
+#: substitution starts there.
+FIELD_ORDER: tuple[str, ...] = ("torsion", "bending_v", "bending_w", "axial")
+
+
+def field_major(kind: str, indices: np.ndarray) -> np.ndarray:
+    """Link-vector ``indices`` reordered field by field (in the order of :data:`FIELD_ORDER`),
+    keeping their order within a field."""
+    lay = elements.layout(kind)
+    rank = np.array([FIELD_ORDER.index(f) for f in lay.field])
+    indices = np.asarray(indices)
+    return indices[np.lexsort((indices, rank[indices % lay.dofs_per_node]))]
+
+
+@lru_cache(maxsize=32)
+def link_model(kind: str, n_elements: int, props: BeamProperties,
+               stations_per_element: int = 2) -> LinkModel:
+    """Assemble the reference matrices of a link and its constraint bookkeeping.
+
+    Cached: the same arguments return the same (immutable, read-only arrays) model, so that
+    its :attr:`LinkModel.tables` are built once per process.
+    """
+    lay = elements.layout(kind)
+    dpn = lay.dofs_per_node
+    n_nodes = n_elements + 1
+    N = dpn * n_nodes
+    Me, Ke = elements.reference_matrices(kind)
+    M_hat, K_hat = np.zeros((N, N)), np.zeros((N, N))
+    for e in range(n_elements):
+        idx = slice(e * dpn, (e + 2) * dpn)
+        M_hat[idx, idx] += Me
+        K_hat[idx, idx] += Ke
+
+    disp, angle, curv = lay.displacement_dofs, lay.angle_dofs, lay.curvature_dofs
+    clamped = np.concatenate([disp, angle])                 # node 0
+    tip = n_elements * dpn + disp
+    tip_zero = n_elements * dpn + curv                      # no moment, no torque at S_m
+    fixed = np.concatenate([clamped, tip, tip_zero])
+    free = field_major(kind, np.setdiff1d(np.arange(N), fixed))
+
+    xi = np.linspace(0.0, 1.0, stations_per_element + 1)
+    rows = strain_recovery(kind, xi)
+    n_st = n_elements * stations_per_element + 1
+    recovery = {}
+    for quantity in STRAIN_ORDERS:
+        B = np.zeros((n_st, N))
+        for e in range(n_elements):
+            # the last element also contributes its far end (the spherical joint)
+            k = stations_per_element + (1 if e == n_elements - 1 else 0)
+            B[e * stations_per_element: e * stations_per_element + k,
+              e * dpn:(e + 2) * dpn] = rows[quantity][:k]
+        recovery[quantity] = _read_only(B)
+    return LinkModel(
+        kind=kind, n_elements=n_elements, props=props, dofs_per_node=dpn,
+        M_hat=_read_only(M_hat), K_hat=_read_only(K_hat), free=_read_only(free),
+        tip=_read_only(np.array(tip)), node_fraction=_read_only(np.linspace(0.0, 1.0, n_nodes)),
+        station_fraction=_read_only(np.linspace(0.0, 1.0, n_st)), recovery=recovery,
+    )
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a
+
+
+def local_frames(direction: np.ndarray) -> np.ndarray:
+    """Local frames of links along unit vectors ``direction`` (..., 3): (..., 3, 3), columns x y z.
+
+    x = e; y = normalize(Z × e), or normalize(Y × e) when e is within 8° of Z; z = x × y. For the
+    reference robot (limbs near X) y lies in the plane of limb 1's motion and z points up.
+    """
+    e = np.asarray(direction, float)
+    helper = np.broadcast_to(np.array([0.0, 0.0, 1.0]), e.shape).copy()
+    near_z = np.abs(e[..., 2]) > 0.99
+    helper[near_z] = (0.0, 1.0, 0.0)
+    y = cross(helper, e)
+    y /= np.linalg.norm(y, axis=-1, keepdims=True)
+    z = cross(e, y)
+    return np.stack([e, y, z], axis=-1)
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """[v]×, the cross-product matrix of v (..., 3): (..., 3, 3)."""
+    S = np.zeros(v.shape + (3,))
+    S[..., 0, 1], S[..., 0, 2], S[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    return S - np.swapaxes(S, -1, -2)
+
+
+def tip_transfer(frames: np.ndarray, arms: np.ndarray) -> np.ndarray:
+    """T_m (..., 3, 6): the local displacement of S_m from h_0 = (Δp, Δθ), paper (10).
+
+    u_S = Δp + Δθ × r_m = [I, −[r_m]×] h_0 in the fixed frame, then rotated into the link frame.
+    """
+    G = np.concatenate([np.broadcast_to(np.eye(3), arms.shape + (3,)), -skew(arms)], axis=-1)
+    return np.swapaxes(frames, -1, -2) @ G
+
+
+@dataclass(frozen=True, eq=False)
+class StructureHistory:
+    """The instantaneous structure at every instant: the data that the system matrices need.
+
+    Shapes: n_t instants, n_l limbs, N link DOF.
+    """
+
+    element_length: np.ndarray     # (n_t, n_l) m
+    frames: np.ndarray             # (n_t, n_l, 3, 3)
+    transfer: np.ndarray           # (n_t, n_l, 3, 6)
+    link_load_field: np.ndarray    # (n_t, n_l, N) nodal (g − a_r), local frame, m/s^2 and 1/s^2
+    platform_mass: np.ndarray      # (n_t, 6, 6) M_0 = diag(m I, R I_B Rᵀ)
+    platform_load: np.ndarray      # (n_t, 6) weight minus nominal inertia wrench
+
+    @property
+    def n_instants(self) -> int:
+        return self.element_length.shape[0]
+
+
+def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistory:
+    """Precompute the instantaneous structure along a trajectory.
+
+    Parameters
+    ----------
+    link : LinkModel
+    mechanism : elastokin.model.mechanism.Mechanism
+    poses : elastokin.model.trajectory.PoseHistory
+    kin : elastokin.model.kinematics.LimbKinematics
+    """
+    l_o = mechanism.cylinder_length
+    exposed = kin.length - l_o
+    Le = exposed / link.n_elements
+    frames = local_frames(kin.direction)
+    transfer = tip_transfer(frames, kin.arm)
+
+    # Nominal acceleration of the link's material points: linear in the distance s from A_m,
+    # a(s) = L̈ e + 2 L̇ ė + s ë (DESIGN §2), so nodal values and one slope describe it exactly.
+    s_nodes = l_o + exposed[..., None] * link.node_fraction          # (n_t, n_l, n_nodes)
+    a_nodes = kin.point_acceleration(s_nodes)
+    field = mechanism.gravity - a_nodes                                # (n_t, n_l, n_nodes, 3)
+    RT = np.swapaxes(frames, -1, -2)[:, :, None]                       # (n_t, n_l, 1, 3, 3)
+    field_local = (RT @ field[..., None])[..., 0]
+    slope_local = (np.swapaxes(frames, -1, -2) @ (-kin.direction_acceleration)[..., None])[..., 0]
+
+    lay = elements.layout(link.kind)
+    dpn = lay.dofs_per_node
+    load = np.zeros(field_local.shape[:3] + (dpn,))
+    load[..., lay.displacement_dofs] = field_local
+    # the field's slope d/dx onto the angle DOF: θ_z = v′, θ_y = −w′
+    load[..., lay.index("theta_z")] = slope_local[..., None, 1]
+    load[..., lay.index("theta_y")] = -slope_local[..., None, 2]
+    link_load = load.reshape(load.shape[0], load.shape[1], -1)
+
+    platform = mechanism.platform
+    R = poses.rotation
+    I_world = R @ platform.inertia @ np.swapaxes(R, -1, -2)
+    n_t = R.shape[0]
+    M0 = np.zeros((n_t, 6, 6))
+    M0[:, :3, :3] = platform.mass * np.eye(3)
+    M0[:, 3:, 3:] = I_world
+    w, dw = poses.angular_velocity, poses.angular_acceleration
+    Iw = (I_world @ w[..., None])[..., 0]
+    Q0 = np.concatenate([
+        platform.mass * (mechanism.gravity - poses.acceleration),
+        -((I_world @ dw[..., None])[..., 0] + cross(w, Iw)),
+    ], axis=-1)
+    return StructureHistory(Le, frames, transfer, link_load, M0, Q0)
+
+
+def length_monomials(link: LinkModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(c_t, e_t, c_s, e_s), each (N,): the link's scale vectors of
+    :func:`elastokin.fe.elements.scale_factors` as monomials in the element length,
+    t_i = c_t,i L_e^e_t,i and s_i = c_s,i L_e^e_s,i.
+
+    From t_i = √(m_f L) L^d(i) and s_i = √(k_f) L^(d(i) − p_f/2), p_f = 2 q_f − 1 with q_f the
+    derivative order of the field's strain.
+    """
+    lay = elements.layout(link.kind)
+    dpn = lay.dofs_per_node
+    strain_order = {field: q for field, q in elements.STRAIN_MEASURES.values()}
+    d = np.asarray(lay.derivative_order, float)
+    p = np.array([2 * strain_order[f] - 1 for f in lay.field], float)
+    c_t, c_s = elements.scale_factors(link.kind, link.props, 1.0)
+    return (link.tiled(c_t[:dpn]), link.tiled(d + 0.5), link.tiled(c_s[:dpn]),
+            link.tiled(d - p / 2))
+
+
+def _power_stack(A_hat, c, e, free, tip, w) -> tuple[np.ndarray, np.ndarray]:
+    """(powers (P,), stack (P, n_cols)): the blocks of diag(c L^e) Â diag(c L^e) as
+    Σ_p L^p B_p, each row B_p flattened as [free-free lower band (n_f, w + 1), free-tip
+    (n_f, 3), tip-tip (3, 3)]."""
+    exponent = e[:, None] + e[None, :]
+    scaled = c[:, None] * A_hat * c[None, :]
+    powers = np.unique(exponent[A_hat != 0])
+
+    def flat(A):
+        return np.concatenate([lower_band(A[np.ix_(free, free)], w).ravel(),
+                               A[np.ix_(free, tip)].ravel(), A[np.ix_(tip, tip)].ravel()])
+
+    values, exponents = flat(scaled), flat(exponent)
+    return powers, np.where(exponents == powers[:, None], values, 0.0)
+
+
+@dataclass(frozen=True, eq=False)
+class SolverTables:
+    """What the solver needs of a link, independent of the instant (see :func:`solver_tables`).
+
+    Dense blocks (free-free, free-tip, tip-tip) of M̂ and K̂ for
+    :meth:`SystemAssembler.matrices`; the power stack for :meth:`SystemAssembler.combined`:
+    ``stack`` (P, n_f (w + 1) + 3 n_f + 9), rows of the stiffness powers first, then of the
+    mass powers (``is_mass``), ``powers`` (P,) their exponents of L_e, ``w`` the half-bandwidth
+    of a link's free block; for :func:`elastokin.fe.link_kernels.link_products`: the field-major
+    ``order`` of the link vector, M̂ and K̂ in that order in band storage, the positions of the
+    free and tip DOF in it.
+    """
+
+    M_blocks: tuple
+    K_blocks: tuple
+    w: int
+    powers: np.ndarray
+    is_mass: np.ndarray
+    stack: np.ndarray
+    order: np.ndarray
+    M_band: np.ndarray
+    K_band: np.ndarray
+    free_position: np.ndarray
+    tip_position: np.ndarray
+
+
+def solver_tables(link: LinkModel) -> SolverTables:
+    """Build the :class:`SolverTables` of a link (prefer the cached :attr:`LinkModel.tables`)."""
+    f, c = link.free, link.tip
+    M_blocks = (link.M_hat[np.ix_(f, f)], link.M_hat[np.ix_(f, c)], link.M_hat[np.ix_(c, c)])
+    K_blocks = (link.K_hat[np.ix_(f, f)], link.K_hat[np.ix_(f, c)], link.K_hat[np.ix_(c, c)])
+
+    # c_M M_q + c_K K_q as one product: weights (n_l, P) @ stack (P, n_cols), the weights
+    # being c_K L_e^p over the stiffness powers and c_M L_e^p over the mass powers
+    c_t, e_t, c_s, e_s = length_monomials(link)
+    w = max(half_bandwidth(M_blocks[0]), half_bandwidth(K_blocks[0]))
+    p_K, stack_K = _power_stack(link.K_hat, c_s, e_s, f, c, w)
+    p_M, stack_M = _power_stack(link.M_hat, c_t, e_t, f, c, w)
+
+    # the products kernel holds a link vector in field-major order (narrow bands)
+    order = field_major(link.kind, np.arange(link.n_dof)).astype(np.int64)
+    position = np.argsort(order)
+    M_o, K_o = link.M_hat[np.ix_(order, order)], link.K_hat[np.ix_(order, order)]
+    w_o = max(half_bandwidth(M_o), half_bandwidth(K_o))
+    return SolverTables(
+        M_blocks=M_blocks, K_blocks=K_blocks, w=w, powers=np.concatenate([p_K, p_M]),
+        is_mass=np.concatenate([np.zeros(p_K.size), np.ones(p_M.size)]),
+        stack=np.concatenate([stack_K, stack_M]), order=order,
+        M_band=lower_band(M_o, w_o), K_band=lower_band(K_o, w_o),
+        free_position=position[f].astype(np.int64), tip_position=position[c].astype(np.int64))

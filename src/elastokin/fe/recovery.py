@@ -1,0 +1,98 @@
+"""Interpolation and strain recovery on a beam element of :mod:`elastokin.fe.elements`.
+
+The displacement, twist and their derivatives at points ``xi = x / L`` of an element, and the
+strain-displacement rows of the four strain measures (axial strain u', curvatures v'' and w'',
+twist rate φ'), as reference rows times a length scaling of the nodal DOF: the physical value is
+``R @ (recovery_scale(kind, quantity, L) * q)`` for every element of a link at once.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .elements import (
+    FIELD_COMPONENT,
+    FIELDS,
+    STRAIN_MEASURES,
+    ElementKind,
+    as_points,
+    field_rows,
+    layout,
+)
+
+__all__ = ["recovery_scale", "shape_functions", "strain_recovery"]
+
+
+def shape_functions(kind: ElementKind, xi, derivative: int = 0) -> dict[str, np.ndarray]:
+    """Reference interpolation rows of the displacement and twist.
+
+    Parameters
+    ----------
+    kind : {"hermite5", "hermite3"}
+    xi : float or array_like, shape (m,)
+        Points on the element, ``xi = x / L`` in [0, 1].
+    derivative : int, optional
+        Order ``k`` of the derivative with respect to ``xi`` (default 0).
+
+    Returns
+    -------
+    dict of str to ndarray, shape (m, 2n)
+        Keys ``"u"``, ``"v"``, ``"w"`` (m) and ``"phi"`` (rad). The physical value of the
+        ``k``-th derivative along ``x`` is ``sum_i R[:, i] * L**(d(i) - k) * q_i`` (see
+        :func:`recovery_scale`).
+    """
+    rows = field_rows(kind, as_points(xi), derivative)
+    return {FIELD_COMPONENT[f]: rows[f] for f in FIELDS}
+
+
+def strain_recovery(kind: ElementKind, xi) -> dict[str, np.ndarray]:
+    """Reference strain-displacement rows of the four strain measures.
+
+    Parameters
+    ----------
+    kind : {"hermite5", "hermite3"}
+    xi : float or array_like, shape (m,)
+        Points on the element, ``xi = x / L`` in [0, 1].
+
+    Returns
+    -------
+    dict of str to ndarray, shape (m, 2n)
+        ``"axial_strain"`` ``u'`` (order 1, dimensionless), ``"curvature_v"`` ``v''`` and
+        ``"curvature_w"`` ``w''`` (order 2, 1/m; the true second derivatives, the sign of
+        ``theta_y`` and ``kappa_y`` accounted for) and ``"twist_rate"`` ``phi'`` (order 1,
+        rad/m). The physical value is ``B @ (recovery_scale(kind, quantity, L) * q)``.
+
+    Notes
+    -----
+    With these, the axial stress at the point ``(y, z)`` of the section is
+    ``E (u' - y v'' - z w'')`` and the bending moments are ``Mz = E Iz v''``,
+    ``My = -E Iy w''``, the torque ``Mx = G J phi'``.
+    """
+    xi = as_points(xi)
+    out = {}
+    for name, (field, order) in STRAIN_MEASURES.items():
+        out[name] = field_rows(kind, xi, order)[field]
+    return out
+
+
+def recovery_scale(kind: ElementKind, quantity: str | int, L: float | np.ndarray) -> np.ndarray:
+    """Length scaling of the rows of :func:`strain_recovery` or :func:`shape_functions`.
+
+    Parameters
+    ----------
+    kind : {"hermite5", "hermite3"}
+    quantity : str or int
+        A key of :data:`STRAIN_MEASURES`, or the derivative order ``k`` along ``x`` (``0`` for
+        the values of :func:`shape_functions`).
+    L : float or ndarray, shape (...)
+        Element length(s), m.
+
+    Returns
+    -------
+    ndarray, shape (..., 2n)
+        ``L**(d(i) - k)``: the physical quantity is ``R @ (scale * q)``.
+    """
+    k = STRAIN_MEASURES[quantity][1] if isinstance(quantity, str) else int(quantity)
+    d = layout(kind).element_derivative_order
+    L = np.asarray(L, dtype=float)
+    return L[..., None] ** (d - k)

@@ -1,0 +1,221 @@
+"""The KED system of a pose history: M_q, K_q and Q_q at any instant, and the per-step
+operator of the Newmark integration (paper (11)–(13)).
+
+:class:`SystemAssembler` evaluates the link matrices from the power stack of
+:class:`~elastokin.fe.assembly.SolverTables` (one small product per instant), ties them to the
+platform through the tip transfer matrices of the :class:`~elastokin.fe.assembly.StructureHistory`
+and returns them as block-arrow matrices; :class:`KedStep` is what
+:func:`elastokin.solve.newmark.integrate` asks of the system at each step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import elements
+from .arrow import ArrowMatrix, BandedArrow
+from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory
+
+#: Link vectors up to this size are multiplied by the dense reference matrices in the products
+#: batched over all instants, longer ones by their sparse form.
+_DENSE_PRODUCT_LIMIT = 160
+
+
+class SystemAssembler:
+    """Builds M_q, K_q (as :class:`ArrowMatrix` or :class:`BandedArrow`) and Q_q at any instant
+    of a structure history."""
+
+    def __init__(self, link: LinkModel, structure: StructureHistory):
+        self.link = link
+        self.structure = structure
+        self._tables = link.tables
+        self._M, self._K = self._tables.M_blocks, self._tables.K_blocks
+        # the scale vectors of every instant at once (they depend on the element length only)
+        t, s = elements.scale_factors(link.kind, link.props, structure.element_length)
+        dpn = link.dofs_per_node
+        self._t, self._s = link.tiled(t[..., :dpn]), link.tiled(s[..., :dpn])
+        # and the powers of the element length that weight the stacked reference blocks
+        self._length_powers = structure.element_length[..., None] ** self._tables.powers
+        # contiguous arrays for the kernels
+        self._transfer = np.ascontiguousarray(structure.transfer, dtype=float)
+        self._platform_mass = np.ascontiguousarray(structure.platform_mass, dtype=float)
+
+    @property
+    def n_dof(self) -> int:
+        n_l = self.structure.element_length.shape[1]
+        return 6 + n_l * self.link.free.size
+
+    def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""
+        return self._t[k], self._s[k]
+
+    def _arrow(self, blocks, scale, T, head) -> ArrowMatrix:
+        ff, fc, cc = blocks
+        f, c = self.link.free, self.link.tip
+        sf, sc = scale[:, f], scale[:, c]
+        body = sf[:, :, None] * ff * sf[:, None, :]
+        coupling = (sf[:, :, None] * fc * sc[:, None, :]) @ T
+        tipblock = sc[:, :, None] * cc * sc[:, None, :]
+        head = head + np.einsum("kai,kab,kbj->ij", T, tipblock, T)
+        return ArrowMatrix(head, coupling, body)
+
+    def matrices(self, k: int) -> tuple[ArrowMatrix, ArrowMatrix]:
+        """(M_q, K_q) at instant k."""
+        t, s = self.scales(k)
+        T = self.structure.transfer[k]
+        M = self._arrow(self._M, t, T, self.structure.platform_mass[k])
+        K = self._arrow(self._K, s, T, np.zeros((6, 6)))
+        return M, K
+
+    def combined(self, k: int, c_mass: float, c_stiffness: float) -> BandedArrow:
+        """c_mass M_q + c_stiffness K_q at instant k, with banded bodies, from one product of
+        the length powers with the stacked reference blocks (see the module notes)."""
+        from . import link_kernels
+
+        tables = self._tables
+        weights = self._length_powers[k] * (c_stiffness + (c_mass - c_stiffness) * tables.is_mass)
+        head, coupling, band = link_kernels.tip_blocks_to_arrow(
+            weights @ tables.stack, self.link.free.size, tables.w, self._transfer[k],
+            c_mass * self._platform_mass[k])
+        return BandedArrow(head, coupling, band)
+
+    def banded_matrices(self, k: int) -> tuple[BandedArrow, BandedArrow]:
+        """(M_q, K_q) at instant k with banded bodies (for the banded solver and the sparse
+        modal analysis); the same matrices as :meth:`matrices`."""
+        return self.combined(k, 1.0, 0.0), self.combined(k, 0.0, 1.0)
+
+    def _through(self, which: str, X: np.ndarray) -> np.ndarray:
+        """The link's matrix ``which`` (M̂ "M", K̂ "K" or a strain recovery matrix by quantity)
+        applied over the last axis of X (..., N): (..., rows). Dense BLAS for short links
+        (faster up to N ≈ 200, measured), its sparse form (:attr:`LinkModel.sparse`, linear in
+        N) for longer ones."""
+        link = self.link
+        if link.n_dof <= _DENSE_PRODUCT_LIMIT:
+            A = {"M": link.M_hat, "K": link.K_hat}.get(which)
+            return X @ (link.recovery[which] if A is None else A).T
+        A = link.sparse[which]
+        flat = X.reshape(-1, X.shape[-1])
+        return (A @ flat.T).T.reshape(*X.shape[:-1], A.shape[0])
+
+    def loads(self) -> np.ndarray:
+        """Q_q at every instant, (n_t, n_dof), batched (see :meth:`load`)."""
+        g = self.structure.link_load_field
+        F = self._t * self._through("M", self._t * g)
+        T = self.structure.transfer
+        Q0 = self.structure.platform_load + np.einsum("tkai,tka->ti", T, F[:, :, self.link.tip])
+        return np.concatenate([Q0, F[:, :, self.link.free].reshape(len(F), -1)], axis=1)
+
+    def step(self, k: int, damping=None, load: np.ndarray | None = None) -> KedStep:
+        """The system at instant k for :func:`elastokin.solve.newmark.integrate`, with Rayleigh
+        ``damping`` (or None) folded in and the matrices never formed beyond the blocks."""
+        return KedStep(self, k, damping, self.load(k) if load is None else load)
+
+    def link_matrices(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Full-link (M, K), each (n_l, N, N), local frames, at instant k (before constraints)."""
+        t, s = self.scales(k)
+        return (t[:, :, None] * self.link.M_hat * t[:, None, :],
+                s[:, :, None] * self.link.K_hat * s[:, None, :])
+
+    def link_loads(self, k: int, mass_scale: np.ndarray | None = None) -> np.ndarray:
+        """Full-link consistent loads (n_l, N) at instant k: gravity and the rigid-body inertia
+        load of paper (6), F_3 = −M_e δ̈_r, in the local frames."""
+        t = self.scales(k)[0] if mass_scale is None else mass_scale
+        return t * self._through("M", t * self.structure.link_load_field[k])
+
+    def load(self, k: int, mass_scale: np.ndarray | None = None) -> np.ndarray:
+        """Q_q at instant k: the links' consistent loads (:meth:`link_loads`), the loads at the
+        spherical joints carried to the platform, and the platform's weight and nominal
+        inertia wrench."""
+        F = self.link_loads(k, mass_scale)
+        T = self.structure.transfer[k]
+        Q0 = self.structure.platform_load[k] + np.einsum("kai,ka->i", T, F[:, self.link.tip])
+        return np.concatenate([Q0, F[:, self.link.free].ravel()])
+
+    def product(self, which: str, q: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """M_q or K_q (``which`` = "M" or "K") at instants k applied to system vectors q:
+        rows (len(k), n_dof), batched over the instants without forming the matrices.
+
+        The system matrices are the link matrices transferred to the system coordinates,
+        A = Gᵀ A_link G with ζ = G q (:meth:`link_dofs`), plus the platform's own mass
+        (:func:`elastokin.fe.link_kernels.link_product_along`).
+        """
+        from . import link_kernels
+
+        if which not in ("M", "K"):
+            raise ValueError(f"product: expected which = 'M' or 'K', got {which!r}")
+        k = np.asarray(k)
+        every = k.shape == (len(self._t),) and bool((k == np.arange(len(k))).all())
+        pick = (lambda a: a) if every else (lambda a: a[k])   # a whole history: no copies
+        tables = self._tables
+        mass = which == "M"
+        return link_kernels.link_product_along(
+            pick(self._t if mass else self._s), tables.order,
+            tables.M_band if mass else tables.K_band, tables.free_position,
+            tables.tip_position, pick(self._transfer),
+            pick(self._platform_mass) if mass else np.zeros((0, 6, 6)),
+            np.ascontiguousarray(q, dtype=float))
+
+    def link_dofs(self, q: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """Full link vectors ζ (len(k), n_l, N) from system vectors q (len(k), n_dof) at instants k."""
+        n_l = self.structure.element_length.shape[1]
+        zeta = np.zeros((len(k), n_l, self.link.n_dof))
+        zeta[:, :, self.link.free] = q[:, 6:].reshape(len(k), n_l, -1)
+        zeta[:, :, self.link.tip] = (self.structure.transfer[k] @ q[:, None, :6, None])[..., 0]
+        return zeta
+
+    def link_end_forces(self, q: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Forces (n_l, 3), fixed frame, that the structure applies on each link at its
+        cylinder exit (the clamp reaction) and at its spherical joint (the platform), from the
+        link's own stiffness, deformation and load: K_m ζ_m − F_m at those DOF (statics)."""
+        _, K = self.link_matrices(k)
+        zeta = self.link_dofs(np.asarray(q)[None], np.array([k]))[0]
+        residual = np.einsum("kij,kj->ki", K, zeta) - self.link_loads(k)
+        frames = self.structure.frames[k]
+        disp = elements.layout(self.link.kind).displacement_dofs
+        clamp = np.einsum("kab,kb->ka", frames, residual[:, disp])
+        tip = np.einsum("kab,kb->ka", frames, residual[:, self.link.tip])
+        return clamp, tip
+
+    def strains(self, q: np.ndarray, k: np.ndarray) -> dict[str, np.ndarray]:
+        """u′, v″, w″, φ′ at the stress stations: arrays (len(k), n_l, n_stations), SI units."""
+        zeta = self.link_dofs(q, k)
+        lay = elements.layout(self.link.kind)
+        d = self.link.tiled(np.asarray(lay.derivative_order, float))
+        Le = self.structure.element_length[k][..., None]
+        out = {}
+        for quantity, order in STRAIN_ORDERS.items():
+            scaled = zeta * Le ** (d - order)
+            out[quantity] = self._through(quantity, scaled)
+        return out
+
+
+class KedStep:
+    """The KED system at one instant in the :class:`~elastokin.solve.newmark.StepSystem` protocol.
+
+    ``effective`` builds c_M M + c_C C + c_K K as one :class:`BandedArrow` from the stacked
+    reference blocks (:meth:`SystemAssembler.combined`), which the banded kernels factor and
+    solve; ``apply`` multiplies through the links (ζ = G q, y = Gᵀ A ζ) without forming a
+    matrix, in one kernel call (:func:`elastokin.fe.link_kernels.link_products`).
+    """
+
+    def __init__(self, assembler: SystemAssembler, k: int, damping, load: np.ndarray):
+        self.asm, self.k, self.load = assembler, k, load
+        self.a, self.b = (0.0, 0.0) if damping is None else (damping.a, damping.b)
+
+    def effective(self, c_mass: float, c_damping: float, c_stiffness: float) -> BandedArrow:
+        return self.asm.combined(self.k, c_mass + c_damping * self.a,
+                                 c_stiffness + c_damping * self.b)
+
+    def apply(self, x_mass, x_damping, x_stiffness) -> np.ndarray:
+        from . import link_kernels
+
+        zero = np.zeros(self.load.size)
+        xm = zero if x_mass is None else np.ascontiguousarray(x_mass, dtype=float)
+        xd = zero if x_damping is None else np.ascontiguousarray(x_damping, dtype=float)
+        xk = zero if x_stiffness is None else np.ascontiguousarray(x_stiffness, dtype=float)
+        asm, k = self.asm, self.k
+        tables = asm._tables
+        return link_kernels.link_products(asm._t[k], asm._s[k], tables.order, tables.M_band,
+                                     tables.K_band, tables.free_position, tables.tip_position,
+                                     asm._transfer[k], asm._platform_mass[k], xm, xd, xk,
+                                     self.a, self.b)

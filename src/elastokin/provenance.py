@@ -1,0 +1,92 @@
+"""Provenance: the versions that made a result and the digests of the source it depends on.
+
+A workflow rule takes :func:`source_digest` of its stage as a parameter, so that a change to the
+code reruns exactly the results that code made. The digests follow the package's import graph
+(:mod:`elastokin.imports`): a stage's digest covers the modules of its folders and every module
+they import, with the data files of their folders, so a change in ``present/`` redraws the
+figures and the report only, a change in ``study/`` reruns the tables and the claims, and a change
+in ``model/``, ``fe/`` or ``solve/`` reruns the cases.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import sys
+from importlib import metadata
+from pathlib import Path
+
+from . import imports
+from ._version import __version__
+
+STAGES = {
+    "solver": ("model", "fe", "solve"),
+    "study": ("study",),
+    "plotting": ("present/figures.py", "present/validation_figures.py"),
+    "report": ("present/report",),
+    "validation": ("validation",),
+}
+"""The folders (or modules) of each stage of the workflow, relative to the package."""
+
+DATA_SUFFIXES = (".yaml", ".json", ".j2", ".html", ".css")
+"""The files besides modules that count as source: data, schemas, templates."""
+
+
+def _package_dir(path: Path, root: Path) -> Path:
+    """The folder of the package that a data file belongs to: the nearest folder above it with
+    an ``__init__.py`` (``model/data/materials.yaml`` belongs to ``model/``)."""
+    for folder in path.parents:
+        if (folder / "__init__.py").exists() or folder == root:
+            return folder
+    return root
+
+
+def _stage_files(part: str, root: Path) -> list[Path]:
+    graph = imports.import_graph(root)
+    known = imports.modules(root)
+    start = set()
+    for entry in STAGES[part]:
+        target = root / entry
+        start |= {name for name, path in known.items()
+                  if path == target or target in path.parents}
+    files = {known[name] for name in imports.closure(start, graph)}
+    packages = {path.parent for path in files}
+    files |= {path for path in root.rglob("*")
+              if path.is_file() and path.suffix in DATA_SUFFIXES
+              and "__pycache__" not in path.parts and _package_dir(path, root) in packages}
+    return sorted(files)
+
+
+def source_files(part: str = "solver", root: Path = imports.ROOT) -> list[Path]:
+    """The package's source files that stage ``part`` depends on: the modules of its folders,
+    every module of the package they import (transitively) and the data of those folders.
+
+    ``root`` is the package's source folder (another copy of it, in the tests)."""
+    if part not in STAGES:
+        raise ValueError(f"part: expected one of {', '.join(STAGES)}, got {part!r}")
+    return _stage_files(part, Path(root))
+
+
+def source_digest(part: str = "solver", root: Path = imports.ROOT) -> str:
+    """SHA-256 of :func:`source_files` of stage ``part`` (paths and contents).
+
+    ``solver``: what computes a case (``model/``, ``fe/``, ``solve/``); ``study``: the sweeps,
+    indicators and claims; ``plotting``: the figures; ``report``: the report;
+    ``validation``: the cross-checks. Workflow rules take it as a parameter, so that a change to
+    the code reruns the results it made, and only those.
+    """
+    h = hashlib.sha256()
+    for path in source_files(part, root):
+        h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
+def versions() -> dict[str, str]:
+    """Versions of elastokin, Python and the libraries that made the results."""
+    out = {"elastokin": __version__, "python": sys.version.split()[0]}
+    for dist in ("numpy", "scipy", "xarray", "netCDF4", "pandas", "matplotlib", "seaborn",
+                 "jinja2", "weasyprint", "snakemake", "joblib", "pyyaml", "jsonschema"):
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            pass
+    return out

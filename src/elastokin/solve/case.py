@@ -1,0 +1,273 @@
+"""One KED case end to end: kinematics → instantaneous structures → Newmark → stress and modes.
+
+:func:`simulate` takes a validated :class:`~elastokin.model.config.Case` and returns a
+:class:`CaseResult` (plain arrays, kept apart from the model); :mod:`elastokin.solve.dataset` turns it
+into a self-describing xarray dataset.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..fe.arrow import solve
+from ..fe.assembly import link_model, structure_history
+from ..fe.elements import BeamProperties
+from ..fe.system import SystemAssembler
+from ..model import kinematics, trajectory
+from ..model.config import Case
+from ..model.materials import Material, Section
+from ..model.spatial import cross
+from .modal import natural_frequencies
+from .newmark import EnergyBalance, Rayleigh, energy_balance, integrate
+from .stress import equivalent_stress
+
+
+@dataclass(frozen=True, eq=False)
+class CaseResult:
+    """Everything one case computes. Shapes: n_t instants, n_l limbs, n_s stations."""
+
+    time: np.ndarray                   # (n_t,) s
+    platform_position: np.ndarray      # (n_t, 3) nominal B, m
+    displacement_error: np.ndarray     # (n_t, 6) h_0 = (Δp m, Δθ rad)
+    velocity_error: np.ndarray         # (n_t, 6)
+    acceleration_error: np.ndarray     # (n_t, 6)
+    limb_length: np.ndarray            # (n_t, n_l) m
+    exposed_length: np.ndarray         # (n_t, n_l) m
+    condition_number: np.ndarray       # (n_t,)
+    actuator_force: np.ndarray         # (n_t, n_l) N, rigid platform inverse dynamics
+    constraint_force: np.ndarray       # (n_t, n_revolute) N, along the revolute axes
+    station_fraction: np.ndarray       # (n_s,)
+    equivalent_stress: np.ndarray      # (n_t, n_l, n_s) Pa
+    buckling_ratio: np.ndarray         # (n_t, n_l) largest compression / Euler load of the link
+    warnings: tuple[str, ...]          # where the linear KED model is outside its assumptions
+    modal_time: np.ndarray             # (n_m,) s
+    natural_frequency: np.ndarray      # (n_m, n_modes) Hz
+    balance: EnergyBalance             # energy bookkeeping and equation residual per step
+    rayleigh: tuple[float, float]      # (a 1/s, b s): C = a M + b K
+    damping_frequencies: tuple[float, float]   # Hz, where the damping ratios hold
+    n_dof: int
+
+
+def beam_properties(material: Material, section: Section) -> BeamProperties:
+    """The properties of a uniform beam of ``material`` with cross-section ``section``."""
+    return BeamProperties(
+        E=material.youngs_modulus,
+        G=material.shear_modulus,
+        rho=material.density,
+        A=section.area,
+        Iy=section.second_moment,
+        Iz=section.second_moment,
+        J=section.polar_moment,
+        Ip=section.polar_moment,
+    )
+
+
+def nominal_motion(case: Case, time: np.ndarray) -> trajectory.PoseHistory:
+    """The platform's nominal poses at ``time`` (s) from the case's trajectory."""
+    spec, p = case.trajectory, case.trajectory.parameters
+    if spec.kind == "circle":
+        return trajectory.circle(time, p["center"], p["radius"], p["angular_rate"],
+                                 p["orientation"], p.get("phase", 0.0))
+    if spec.kind == "constant":
+        return trajectory.constant_pose(time, p["position"], p["orientation"])
+    if spec.kind == "quintic":
+        return trajectory.quintic(time, p.get("move_duration", spec.duration), p["start_position"],
+                                  p["end_position"], p["start_orientation"], p["end_orientation"])
+    raise ConfigError(f"trajectory.kind: expected circle, constant or quintic, got {spec.kind!r}")
+
+
+def limb_kinematics(case: Case, poses):
+    """Inverse kinematics and its workspace report (condition number history); refused outside
+    the workspace (stroke, RPS plane, singularity)."""
+    mech = case.mechanism
+    kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
+    report = kinematics.check_workspace(
+        kin, min_length=mech.min_length, max_length=mech.max_length,
+        rps_limbs=mech.revolute_limbs, plane_tolerance=mech.plane_tolerance,
+        max_condition_number=mech.max_condition_number, limb_names=mech.limb_names,
+        characteristic_length=mech.wrench_length_scale)
+    return kin, report
+
+
+def build_assembler(case: Case, poses, kin) -> SystemAssembler:
+    """The system assembler of the case along the given motion."""
+    mech, disc = case.mechanism, case.discretization
+    props = beam_properties(mech.link_material, mech.section)
+    link = link_model(disc.element, disc.elements_per_link, props, disc.stations_per_element)
+    return SystemAssembler(link, structure_history(link, mech, poses, kin))
+
+
+def frequencies_at(assembler: SystemAssembler, instants, n_modes: int, time) -> np.ndarray:
+    """Lowest natural frequencies (len(instants), n_modes), Hz, at the given instant indices."""
+    out = np.empty((len(instants), n_modes))
+    for i, k in enumerate(instants):
+        M, K = assembler.banded_matrices(k)
+        out[i] = natural_frequencies(K, M, n_modes, where=f"t = {time[k]:.4g} s")
+    return out
+
+
+def rayleigh_coefficients(ratios, frequencies) -> tuple[float, float]:
+    """(a, b) of C = a M + b K giving damping ratios ζ_i at frequencies f_i (Hz):
+    ζ_i = a / (2 ω_i) + b ω_i / 2."""
+    w = 2 * np.pi * np.asarray(frequencies, float)
+    A = np.array([[1 / (2 * w[0]), w[0] / 2], [1 / (2 * w[1]), w[1] / 2]])
+    a, b = np.linalg.solve(A, np.asarray(ratios, float))
+    return float(a), float(b)
+
+
+def rigid_actuator_forces(case: Case, poses, kin) -> tuple[np.ndarray, np.ndarray]:
+    """Actuator forces (n_t, n_l), tension positive, and revolute constraint forces on the
+    platform along the revolute axes (n_t, n_r), N, that move the rigid platform along its
+    nominal path with two-force limbs (platform weight and inertia; link masses neglected)."""
+    mech = case.mechanism
+    axes = mech.revolute_limbs
+    W = kinematics.wrench_matrix(kin, list(axes), list(axes.values()))
+    pf = mech.platform
+    I_world = poses.rotation @ pf.inertia @ np.swapaxes(poses.rotation, -1, -2)
+    w, dw = poses.angular_velocity, poses.angular_acceleration
+    Iw = (I_world @ w[..., None])[..., 0]
+    required = np.concatenate([pf.mass * (poses.acceleration - mech.gravity),
+                               (I_world @ dw[..., None])[..., 0] + cross(w, Iw)], axis=-1)
+    push = np.linalg.solve(np.swapaxes(W, -1, -2), required[..., None])[..., 0]
+    n_l = len(mech.limbs)
+    # W's rows are forces on the platform along e_m (away from the base): a push; report tension
+    return -push[:, :n_l], push[:, n_l:]
+
+
+class ModelValidityWarning(UserWarning):
+    """The case runs outside the assumptions of linear KED (small deformation, no buckling)."""
+
+
+def buckling_ratio(case: Case, axial_strain: np.ndarray, exposed_length: np.ndarray) -> np.ndarray:
+    """Largest compressive axial force of each link over its Euler load, (n_t, n_l).
+
+    The exposed link is clamped at the cylinder exit and pinned at the spherical joint:
+    P_cr = π² E I / (0.6992 L)² = 20.19 E I / L² (Timoshenko & Gere, *Theory of Elastic
+    Stability*, §2.5). The model has no geometric stiffness, so near 1 its results are void.
+    """
+    mat, sec = case.mechanism.link_material, case.mechanism.section
+    compression = np.maximum(0.0, -(mat.youngs_modulus * sec.area * axial_strain).min(axis=-1))
+    critical = 20.19 * mat.youngs_modulus * sec.second_moment / exposed_length**2
+    return compression / critical
+
+
+def validity_warnings(case: Case, displacement, exposed_length, ratio, time) -> list[str]:
+    """Warnings where the linear model is used outside its assumptions."""
+    notes = []
+    sag = np.abs(displacement[:, :3]).max()
+    shortest = exposed_length.min()
+    if sag > 0.01 * shortest:
+        notes.append(f"small-deformation assumption violated: platform displacement error "
+                     f"{sag:.3g} m is {100 * sag / shortest:.0f}% of the shortest exposed link "
+                     f"({shortest:.3g} m); linear KED results are not physical")
+    k, m = np.unravel_index(np.argmax(ratio), ratio.shape)
+    if ratio[k, m] > 0.5:
+        notes.append(f"limb {case.mechanism.limbs[m].name} at t = {time[k]:.4g} s: axial "
+                     f"compression is {ratio[k, m]:.2g} times its Euler buckling load "
+                     "(no geometric stiffness in the model)")
+    return notes
+
+
+def quasi_static_start(case: Case, n_dof: int, delta: float = 1e-4):
+    """The quasi-static state at t = 0: u_s = K⁻¹ Q and its first two rates.
+
+    The rates come from u_s at t = 0, δ, 2δ (one-sided second-order differences, δ = 0.1 ms,
+    independent of the time step, so that every step size starts from the same state). Starting
+    from the acceleration of the equation itself, M⁻¹(Q − C u̇ − K u), would put the damping force
+    of the stiff, unresolved modes into ü_0, and average-acceleration Newmark, which does not
+    dissipate, would carry that as an oscillation at the Nyquist frequency.
+    """
+    times = np.array([0.0, delta, 2 * delta])
+    poses = nominal_motion(case, times)
+    assembler = build_assembler(case, poses, limb_kinematics(case, poses)[0])
+    u = np.array([solve(assembler.banded_matrices(i)[1], assembler.load(i)) for i in range(3)])
+    v0 = (-3 * u[0] + 4 * u[1] - u[2]) / (2 * delta)
+    a0 = (u[0] - 2 * u[1] + u[2]) / delta**2
+    return u[0], v0, a0
+
+
+def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseResult:
+    """Run one case: Newmark integration of the KED equations along the trajectory, stresses at
+    every step, natural frequencies at ``case.modal.n_instants`` instants.
+
+    Raises
+    ------
+    WorkspaceError
+        The trajectory leaves the workspace or comes near a singular pose.
+    SingularConfigurationError
+        A system matrix is singular or not positive definite.
+    """
+    integ, mech = case.integration, case.mechanism
+    n_steps = integ.n_steps(case.trajectory.duration)
+    time = integ.time_step * np.arange(n_steps + 1)
+    poses = nominal_motion(case, time)
+    kin, workspace = limb_kinematics(case, poses)
+    assembler = build_assembler(case, poses, kin)
+
+    n_modes = case.modal.n_modes
+    if n_modes > assembler.n_dof:
+        raise ConfigError(f"modal.n_modes: expected at most the model's {assembler.n_dof} DOF, "
+                          f"got {n_modes!r}")
+    instants = np.unique(np.round(np.linspace(0, n_steps, case.modal.n_instants)).astype(int))
+    freq = frequencies_at(assembler, instants, n_modes, time)
+
+    if case.damping.frequencies is None:
+        f_damp = tuple(frequencies_at(assembler, [0], 2, time)[0])
+    else:
+        f_damp = case.damping.frequencies
+    a, b = rayleigh_coefficients(case.damping.ratios, f_damp)
+    damping = Rayleigh(a, b) if (a != 0 or b != 0) else None
+
+    n = assembler.n_dof
+    loads = assembler.loads()
+
+    def system(k):
+        return assembler.step(k, damping, loads[k])
+
+    if integ.initial_state == "static":
+        u0, v0, a0 = quasi_static_start(case, n)
+    else:
+        u0, v0, a0 = np.zeros(n), np.zeros(n), None
+    history = integrate(system, n_steps, integ.time_step, u0, v0, a0_initial=a0,
+                        beta=integ.beta, gamma=integ.gamma, progress=progress)
+
+    steps = np.arange(n_steps + 1)
+    balance = energy_balance(history, loads, lambda X: assembler.product("M", X, steps),
+                             lambda X: assembler.product("K", X, steps), damping)
+    strains = assembler.strains(history.displacement, steps)
+    sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
+                              G=mech.link_material.shear_modulus, r=mech.section.radius,
+                              formula=case.stress_formula)
+    ratio = buckling_ratio(case, strains["axial_strain"], kin.length - mech.cylinder_length)
+    notes = validity_warnings(case, history.displacement, kin.length - mech.cylinder_length,
+                              ratio, time)
+    for note in notes:
+        warnings.warn(note, ModelValidityWarning, stacklevel=2)
+    actuator, constraint = rigid_actuator_forces(case, poses, kin)
+    return CaseResult(
+        time=time,
+        platform_position=poses.position,
+        displacement_error=history.displacement[:, :6],
+        velocity_error=history.velocity[:, :6],
+        acceleration_error=history.acceleration[:, :6],
+        limb_length=kin.length,
+        exposed_length=kin.length - mech.cylinder_length,
+        condition_number=workspace.condition_number,
+        actuator_force=actuator,
+        constraint_force=constraint,
+        station_fraction=assembler.link.station_fraction,
+        equivalent_stress=sigma,
+        buckling_ratio=ratio,
+        warnings=tuple(notes),
+        modal_time=time[instants],
+        natural_frequency=freq,
+        balance=balance,
+        rayleigh=(a, b),
+        damping_frequencies=tuple(float(f) for f in f_damp),
+        n_dof=n,
+    )

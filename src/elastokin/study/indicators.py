@@ -1,0 +1,148 @@
+"""Trend indicators: a sweep dataset reduced to a long table, one row per case and indicator.
+
+Indicators: ``mean``, ``max`` and ``rms`` over time of each error's translational magnitude;
+``mean`` and ``max`` of each limb's largest equivalent stress; ``mean``, ``min`` and ``max`` of the
+first natural frequency over the modal instants; the vibrating share of the velocity and
+acceleration errors (:func:`dynamic_share`).
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+from scipy.signal import butter, filtfilt
+
+from ..quantities import ERROR_QUANTITIES
+from .spec import BASE
+from .sweeps import CASE_PROPERTIES
+
+INDICATOR_COLUMNS = ("sweep", "case", "quantity", "statistic", "limb", "value", "units")
+
+
+def indicator_table(ds, sweep_name: str | None = None):
+    """Trend indicators of a sweep dataset, one row per case, indicator (and limb).
+
+    Indicators: ``mean``, ``max`` and ``rms`` over time of each error's translational magnitude
+    (``displacement_error``, ``velocity_error``, ``acceleration_error``); ``mean`` and ``max``
+    over time of each limb's largest ``equivalent_stress`` along its link; ``mean``, ``min`` and
+    ``max`` over the modal instants of the ``first_natural_frequency``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``sweep, case, <one per sweep parameter>, quantity, statistic, limb, value,
+        units``; ``limb`` is empty for quantities of the whole mechanism.
+    """
+    sweep_name = sweep_name or ds.attrs.get("sweep", "")
+    keys = json.loads(ds.attrs.get("sweep_parameters", "{}"))
+    reductions = []
+    for quantity in ERROR_QUANTITIES:
+        m = ds[f"{quantity}_magnitude"]
+        units = m.attrs.get("units", "")
+        reductions += [(quantity, "mean", m.mean("time"), units),
+                       (quantity, "max", m.max("time"), units),
+                       (quantity, "rms", np.sqrt((m ** 2).mean("time")), units)]
+    s = ds["max_equivalent_stress"]
+    reductions += [("equivalent_stress", "mean", s.mean("time"), "Pa"),
+                   ("equivalent_stress", "max", s.max("time"), "Pa")]
+    f1 = ds["natural_frequency"].sel(mode=1, drop=True)
+    reductions += [("first_natural_frequency", stat, getattr(f1, stat)("modal_time"), "Hz")
+                   for stat in ("mean", "min", "max")]
+    shares = dynamic_share(ds)
+    if shares is not None:
+        reductions += [("velocity_error", "dynamic_share", shares[0], "1"),
+                       ("acceleration_error", "dynamic_share", shares[1], "1")]
+
+    # one row per case: its name, its parameter values and its properties
+    dims = [d for d in keys if d in ds.dims]
+    grid = xr.Dataset(coords={d: ds[d] for d in dims})
+    columns = {"case": ds["case"] if "case" in ds.coords else xr.DataArray(BASE)}
+    columns.update({c: ds[c] for c in keys if c not in dims})
+    columns.update({c: ds[c] for c in CASE_PROPERTIES if c in ds.coords and c not in keys})
+    columns = {c: v.reset_coords(drop=True).broadcast_like(grid).values for c, v in columns.items()}
+    lookup = []
+    for idx in np.ndindex(*(ds.sizes[d] for d in dims)):
+        row = {d: ds[d].values[i].item() for d, i in zip(dims, idx)}
+        row.update({c: v[idx].item() for c, v in columns.items()})
+        lookup.append(row)
+    lookup = pd.DataFrame(lookup)
+
+    frames = []
+    for quantity, statistic, da in ((q, st, d) for q, st, d, _ in reductions):
+        da = da.drop_vars([c for c in da.coords if c not in da.dims])
+        df = (da.to_dataframe(name="value").reset_index() if da.ndim
+              else pd.DataFrame({"value": [float(da)]}))
+        df = df.merge(lookup, on=dims) if dims else df.assign(**lookup.iloc[0].to_dict())
+        if "limb" not in df.columns:
+            df["limb"] = ""
+        df["quantity"], df["statistic"], df["sweep"] = quantity, statistic, sweep_name
+        df["units"] = next(u for q, st, _, u in reductions if q == quantity and st == statistic)
+        frames.append(df)
+    table = pd.concat(frames, ignore_index=True)
+    table["limb"] = table["limb"].astype(str)
+    props = [c for c in CASE_PROPERTIES if c in table.columns and c not in keys]
+    return table[["sweep", "case", *keys, "quantity", "statistic", "limb", "value", "units",
+                  *props]]
+
+
+def dynamic_share(ds, trim: float = 0.05):
+    """The vibrating share of the velocity and acceleration errors of each case.
+
+    A case's displacement error is low-pass filtered at a quarter of its lowest first natural
+    frequency (4th-order Butterworth, forwards and backwards) and differentiated: that is the
+    quasi-static part, the slow change of the sag with the pose. The share is
+    mean |error − quasi-static part| / mean |error| (translational magnitudes), away from the
+    first and last ``trim`` of the trajectory: 0 for a purely quasi-static response, about 1 or
+    more for vibration.
+
+    Returns
+    -------
+    (xarray.DataArray, xarray.DataArray) or None
+        The shares of the velocity and of the acceleration error, over the sweep's dimensions;
+        None when the time step cannot resolve the cut-off frequency.
+    """
+    t = ds["time"].values
+    n = len(t)
+    dt = float(t[1] - t[0]) if n > 1 else 0.0
+    if n < 40:
+        return None
+    keep = slice(int(trim * n), n - int(trim * n))
+    xyz = {"component": ["x", "y", "z"]}
+    sweep_dims = [d for d in ds["natural_frequency"].dims if d not in ("modal_time", "mode")]
+    f1 = ds["natural_frequency"].sel(mode=1).min("modal_time")
+    errors = {q: ds[q].sel(xyz).transpose(*sweep_dims, "time", "component").values
+              for q in ("displacement_error", "velocity_error", "acceleration_error")}
+    shape = tuple(ds.sizes[d] for d in sweep_dims)
+    shares = np.full((2, *shape), np.nan)
+    for idx in np.ndindex(*shape):
+        cutoff = float(f1.values[idx]) / 4
+        if not cutoff < 0.25 / dt:
+            return None
+        b, a = butter(4, cutoff * 2 * dt)
+        quasi_v = np.gradient(filtfilt(b, a, errors["displacement_error"][idx], axis=0), dt,
+                              axis=0)
+        quasi = (quasi_v, np.gradient(quasi_v, dt, axis=0))
+        for k, q in enumerate(("velocity_error", "acceleration_error")):
+            e = errors[q][idx]
+            den = np.linalg.norm(e, axis=-1)[keep].mean()
+            if den > 0:
+                shares[(k, *idx)] = np.linalg.norm(e - quasi[k], axis=-1)[keep].mean() / den
+    coords = {d: ds[d] for d in sweep_dims if d in ds.coords}
+    return tuple(xr.DataArray(shares[k], dims=sweep_dims, coords=coords, attrs={"units": "1"})
+                 for k in range(2))
+
+
+def select(table, sweep: str | None, quantity: str, statistic: str, limb: str = ""):
+    """Rows of ``table`` for one indicator of one sweep (``sweep=None``: the base case)."""
+    t = table
+    if sweep is None:
+        t = t[t["case"] == BASE].drop_duplicates(["quantity", "statistic", "limb"])
+    else:
+        t = t[t["sweep"] == sweep]
+    t = t[(t["quantity"] == quantity) & (t["statistic"] == statistic)]
+    if limb != "*":
+        t = t[t["limb"].fillna("").astype(str) == str(limb)]
+    return t

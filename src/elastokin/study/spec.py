@@ -1,0 +1,389 @@
+"""The study specification: a base case plus sweeps, and the cases they need.
+
+A study configuration (``config/config.yaml``, documented in ``config/README.md``) names a base case
+file, optional ``overrides`` of its dotted keys and ``sweeps``. A sweep varies case keys either
+together (``parameters``: equal-length lists, one dimension) or as a grid (``product``: one
+dimension per key); a sweep without parameters is the base case along its trajectory (the pose
+dependence). Every case is named from what it changes with respect to the base case
+(``platform.mass=26.28`` → ``platform_mass-26.28``), so a case shared by several sweeps, or equal to
+the base case (``base``), is computed once.
+
+Downstream, :mod:`elastokin.study.sweeps` concatenates the case datasets of a sweep,
+:mod:`elastokin.study.indicators` reduces them to trend indicators and
+:mod:`elastokin.study.claims` tests the source paper's claims on those.
+
+>>> study = load_study("config/config.yaml")                      # doctest: +SKIP
+>>> study.sweeps["platform_mass"].cases                           # doctest: +SKIP
+('platform_mass-26.28', 'platform_mass-31.28', 'base', 'platform_mass-41.28', ...)
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from ..errors import ConfigError
+from ..model.config import apply_overrides, build_case, read_settings
+from .figures import NAME, Figure, figure_spec
+
+BASE = "base"
+"""Name of the base case."""
+
+DEFAULT_CLAIM_OPTIONS = {
+    "flat_tolerance": 0.01,
+    "stress_reference": 6.0e6,
+    "stress_tolerance": 0.25,
+    "little_influence": 0.10,
+    "pose_variation": 0.01,
+}
+"""Thresholds of the claim tests (the schema's defaults; see config/README.md)."""
+
+
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One swept case key: ``key`` (dotted), the dimension ``name`` and the ``values``."""
+
+    key: str
+    name: str
+    values: tuple
+    units: str = ""
+    long_name: str = ""
+
+    @property
+    def numeric(self) -> bool:
+        return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in self.values)
+
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A sweep: ``parameters`` varied together (``mode='zip'``) or as a grid (``'product'``).
+
+    ``cases`` lists the case names in C order over ``dims`` (shape ``shape``).
+    """
+
+    name: str
+    mode: Literal["zip", "product"]
+    parameters: tuple[Parameter, ...]
+    cases: tuple[str, ...]
+    description: str = ""
+
+    @property
+    def dims(self) -> tuple[str, ...]:
+        if not self.parameters:
+            return ()
+        if self.mode == "zip":
+            return (self.parameters[0].name,)
+        return tuple(p.name for p in self.parameters)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        if not self.parameters:
+            return ()
+        if self.mode == "zip":
+            return (len(self.parameters[0].values),)
+        return tuple(len(p.values) for p in self.parameters)
+
+    def points(self) -> list[dict[str, Any]]:
+        """The parameter values of each case, ``{key: value}``, in the order of ``cases``."""
+        if not self.parameters:
+            return [{}]
+        if self.mode == "zip":
+            return [{p.key: p.values[i] for p in self.parameters} for i in range(self.shape[0])]
+        return [dict(zip([p.key for p in self.parameters], combo))
+                for combo in itertools.product(*(p.values for p in self.parameters))]
+
+    @property
+    def keys(self) -> dict[str, str]:
+        """``{dimension or coordinate name: dotted case key}``."""
+        return {p.name: p.key for p in self.parameters}
+
+    def as_dict(self) -> dict:
+        """Plain data (what a workflow rule passes to its script); see :meth:`from_dict`."""
+        return {"name": self.name, "mode": self.mode, "description": self.description,
+                "cases": list(self.cases),
+                "parameters": [{"key": p.key, "name": p.name, "values": list(p.values),
+                                "units": p.units, "long_name": p.long_name}
+                               for p in self.parameters]}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Sweep:
+        return cls(name=data["name"], mode=data["mode"], description=data.get("description", ""),
+                   cases=tuple(data["cases"]),
+                   parameters=tuple(Parameter(**{**p, "values": tuple(p["values"])})
+                                    for p in data["parameters"]))
+
+
+@dataclass(frozen=True, eq=False)
+class Study:
+    """A validated study: the base case settings, the cases, the sweeps and the figures."""
+
+    base_settings: dict
+    cases: dict[str, tuple[str, ...]]  # name -> dotted overrides of the base settings
+    sweeps: dict[str, Sweep]
+    figures: dict[str, Figure]
+    claim_options: dict
+    report: dict
+    config: dict
+    base_case_file: str
+
+    def case_settings(self, name: str) -> dict:
+        """The full settings (plain data) of case ``name``."""
+        if name not in self.cases:
+            known = ", ".join(self.cases)
+            raise ConfigError(f"case {name!r} is not in the study; its cases are: {known}")
+        settings = apply_overrides(self.base_settings, self.cases[name])
+        settings["name"] = name
+        return settings
+
+    def sweep(self, name: str) -> Sweep:
+        if name not in self.sweeps:
+            raise ConfigError(f"sweep {name!r} is not in the study; its sweeps are: "
+                              f"{', '.join(self.sweeps)}")
+        return self.sweeps[name]
+
+    def figure(self, name: str) -> Figure:
+        if name not in self.figures:
+            raise ConfigError(f"figure {name!r} is not in the study; its figures are: "
+                              f"{', '.join(self.figures)}")
+        return self.figures[name]
+
+    def sweep_figures(self, name: str) -> list[str]:
+        """The names of the figures drawn from sweep ``name``, in the configuration's order."""
+        self.sweep(name)
+        return [figure for figure, spec in self.figures.items() if spec.sweep == name]
+
+    def sweep_parameters(self) -> dict[str, dict[str, str]]:
+        """``{sweep: {dimension name: dotted key}}``, what :func:`evaluate_claims` needs."""
+        return {name: sweep.keys for name, sweep in self.sweeps.items()}
+
+    def digest(self) -> str:
+        """SHA-256 of the study configuration and the base case settings (canonical JSON)."""
+        return _digest({"study": self.config, "base_settings": self.base_settings})
+
+
+def _digest(data) -> str:
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _override(key: str, value) -> str:
+    """``key=value`` as :func:`~elastokin.model.config.apply_overrides` reads it: strings verbatim (read
+    as YAML 1.2 like ``--set``, so ``1e-4`` is a number), anything else as JSON."""
+    return f"{key}={value if isinstance(value, str) else json.dumps(value)}"
+
+
+def format_value(value) -> str:
+    """A parameter value as it appears in a case name: numbers to 6 significant digits.
+
+    >>> format_value(26.28), format_value(0.016), format_value(0.30000000000000004), format_value(5)
+    ('26.28', '0.016', '0.3', '5')
+    """
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    text = str(value)
+    if not NAME.match(text):
+        raise ConfigError(f"sweep value {value!r}: expected a number or a name of letters, "
+                          "digits, '_', '.', '+', '-' (it becomes part of a file name)")
+    return text
+
+
+def case_name(changes: dict[str, Any]) -> str:
+    """The case name of the changes ``{dotted key: value}`` to the base case (sorted by key).
+
+    >>> case_name({}), case_name({"platform.mass": 26.28})
+    ('base', 'platform_mass-26.28')
+    >>> case_name({"materials.platform": "steel", "materials.links": "copper"})
+    'materials_links-copper__materials_platform-steel'
+    """
+    if not changes:
+        return BASE
+    return "__".join(f"{key.replace('.', '_')}-{format_value(value)}"
+                     for key, value in sorted(changes.items()))
+
+
+def _get(settings, key: str):
+    node = settings
+    for part in key.split("."):
+        if isinstance(node, list) and part.lstrip("-").isdigit() and \
+                -len(node) <= int(part) < len(node):
+            node = node[int(part)]
+        elif isinstance(node, dict) and part in node:
+            node = node[part]
+        else:
+            return _MISSING
+    return node
+
+
+_MISSING = object()
+
+
+def _parameters(sweep_name: str, spec: dict, mode: str) -> tuple[Parameter, ...]:
+    params = []
+    for key, entry in (spec or {}).items():
+        where = f"sweeps.{sweep_name}.{mode}.{key}"
+        if isinstance(entry, list):
+            entry = {"values": entry}
+        if not isinstance(entry, dict) or not isinstance(entry.get("values"), list) or \
+                not entry["values"]:
+            raise ConfigError(f"{where}: expected a non-empty list of values or a mapping with "
+                              f"'values', got {entry!r}")
+        name = entry.get("name", key.replace(".", "_"))
+        if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
+            raise ConfigError(f"{where}.name: expected an identifier, got {name!r}")
+        values = tuple(entry["values"])
+        for v in values:
+            format_value(v)
+        if len({format_value(v) for v in values}) != len(values):
+            raise ConfigError(f"{where}.values: expected distinct values (to 6 significant "
+                              f"digits), got {list(values)!r}")
+        params.append(Parameter(key=key, name=name, values=values, units=entry.get("units", ""),
+                                long_name=entry.get("long_name", key)))
+    return tuple(params)
+
+
+
+def build_study(config: dict, config_dir: str | Path = ".") -> Study:
+    """Validate a study configuration (plain data) and build the :class:`Study`.
+
+    Parameters
+    ----------
+    config
+        The study configuration: ``base_case`` (a case file, relative to ``config_dir``),
+        ``overrides`` (``{dotted key: value}``), ``sweeps``, optional ``claims`` and ``report``.
+    config_dir
+        The directory that relative paths in ``config`` are resolved from.
+
+    Raises
+    ------
+    ConfigError
+        A bad key or value, with one line naming it; also when a case of a sweep is not a valid case.
+    """
+    if not isinstance(config, dict):
+        raise ConfigError(f"study configuration: expected a mapping of keys, got {config!r}")
+    config = copy.deepcopy(config)
+    known = {"base_case", "overrides", "sweeps", "claims", "report"}
+    unknown = sorted(set(config) - known)
+    if unknown:
+        raise ConfigError(f"study configuration: unknown key {unknown[0]!r}; expected one of: "
+                          f"{', '.join(sorted(known))}")
+    if "base_case" not in config:
+        raise ConfigError("study configuration: missing key 'base_case'")
+    base_file = Path(config["base_case"])
+    if not base_file.is_absolute():
+        base_file = Path(config_dir) / base_file
+    overrides = config.get("overrides") or {}
+    if not isinstance(overrides, dict):
+        raise ConfigError(f"overrides: expected a mapping of dotted keys to values, got "
+                          f"{overrides!r}")
+    base_settings = apply_overrides(read_settings(base_file),
+                                    [_override(k, v) for k, v in overrides.items()])
+    base_settings["name"] = BASE
+    build_case(base_settings)  # the base case itself must be valid
+
+    cases: dict[str, tuple[str, ...]] = {BASE: ()}
+    sweeps: dict[str, Sweep] = {}
+    figures: dict[str, Figure] = {}
+    sweep_specs = config.get("sweeps") or {}
+    if not isinstance(sweep_specs, dict) or not sweep_specs:
+        raise ConfigError(f"sweeps: expected a mapping of at least one sweep, got {sweep_specs!r}")
+    for sweep_name, spec in sweep_specs.items():
+        if not re.match(r"^[A-Za-z0-9_.-]+$", str(sweep_name)):
+            raise ConfigError(f"sweeps: expected sweep names of letters, digits, '_', '.', '-', "
+                              f"got {sweep_name!r}")
+        spec = spec or {}
+        if "parameters" in spec and "product" in spec:
+            raise ConfigError(f"sweeps.{sweep_name}: give either 'parameters' (varied together) "
+                              "or 'product' (a grid), not both")
+        mode = "product" if "product" in spec else "zip"
+        section = "product" if mode == "product" else "parameters"
+        params = _parameters(sweep_name, spec.get(section), section)
+        if mode == "zip" and len({len(p.values) for p in params}) > 1:
+            raise ConfigError(f"sweeps.{sweep_name}.parameters: parameters varied together need "
+                              f"lists of equal length, got "
+                              f"{ {p.key: len(p.values) for p in params} }")
+        if len({p.name for p in params}) != len(params):
+            raise ConfigError(f"sweeps.{sweep_name}: parameter names must be distinct")
+        sweep = Sweep(name=sweep_name, mode=mode, parameters=params, cases=(),
+                      description=spec.get("description", ""))
+        names = []
+        for point in sweep.points():
+            settings = apply_overrides(base_settings, [_override(k, v) for k, v in point.items()])
+            changes = {k: v for k, v in point.items() if _get(base_settings, k) != v}
+            name = BASE if settings == base_settings else case_name(changes)
+            change_list = tuple(_override(k, v) for k, v in sorted(changes.items()))
+            if name in cases and cases[name] != change_list and \
+                    apply_overrides(base_settings, cases[name]) != settings:
+                raise ConfigError(f"sweeps.{sweep_name}: case {name!r} stands for two different "
+                                  f"cases ({', '.join(cases[name])} and {', '.join(change_list)})"
+                                  "; use values that differ in 6 significant digits")
+            if name not in cases:
+                settings["name"] = name
+                try:
+                    build_case(settings)
+                except ConfigError as exc:
+                    raise ConfigError(f"sweeps.{sweep_name}: case {name!r}: {exc}") from None
+                cases[name] = change_list
+            names.append(name)
+        sweeps[sweep_name] = sweep = Sweep(name=sweep_name, mode=mode, parameters=params,
+                                           cases=tuple(names), description=sweep.description)
+        for k, fig_spec in enumerate(spec.get("figures") or []):
+            fig = figure_spec(sweep, fig_spec, f"sweeps.{sweep_name}.figures.{k}")
+            if fig.name in figures:
+                raise ConfigError(f"sweeps.{sweep_name}.figures.{k}: figure name {fig.name!r} "
+                                  "is used twice")
+            figures[fig.name] = fig
+
+    claims = {**DEFAULT_CLAIM_OPTIONS, **(config.get("claims") or {})}
+    unknown = sorted(set(claims) - set(DEFAULT_CLAIM_OPTIONS))
+    if unknown:
+        raise ConfigError(f"claims: unknown key {unknown[0]!r}; expected one of: "
+                          f"{', '.join(DEFAULT_CLAIM_OPTIONS)}")
+    report = {"title": "Kineto-elastodynamic study of the 4-UPS-RPS parallel robot",
+              **(config.get("report") or {})}
+    return Study(base_settings=base_settings, cases=cases, sweeps=sweeps, figures=figures,
+                 claim_options=claims, report=report, config=config,
+                 base_case_file=str(base_file))
+
+
+def load_study(path: str | Path, overrides: dict | None = None) -> Study:
+    """Read a study configuration file (YAML); relative paths resolve from its directory.
+
+    ``overrides`` is merged into the top level of the file's configuration.
+    """
+    config = read_settings(path)
+    config = {**(config or {}), **(overrides or {})}
+    return build_study(config, Path(path).parent)
+
+
+def study_meta(study: Study) -> dict:
+    """What the report needs to know about the study (plain data)."""
+    return {
+        "title": study.report["title"],
+        "digest": study.digest(),
+        "base_case_file": Path(study.base_case_file).name,
+        "overrides": study.config.get("overrides") or {},
+        "claim_options": study.claim_options,
+        "sweeps": {name: {"description": s.description, "mode": s.mode,
+                          "parameters": [{"key": p.key, "name": p.name, "values": list(p.values),
+                                          "units": p.units, "long_name": p.long_name}
+                                         for p in s.parameters],
+                          "cases": list(s.cases)} for name, s in study.sweeps.items()},
+        "figures": {name: {"kind": f.kind, "sweep": f.sweep, "number": f.number,
+                           "title": f.title, "caption": f.caption}
+                    for name, f in study.figures.items()},
+        "sweep_parameters": study.sweep_parameters(),
+        "n_cases": len(study.cases),
+    }
