@@ -1,4 +1,4 @@
-# The parametric study of elastokin (DESIGN.md §8): `snakemake --cores 2` from here runs every
+# The parametric study of elastokin (docs/model.md §13): `snakemake --cores 2` from here runs every
 # case, sweep, figure and the report; config/config.yaml is the study, config/README.md explains
 # it. The rules live in workflow/rules/, their scripts (thin adapters) in workflow/scripts/.
 from pathlib import Path

@@ -1,4 +1,4 @@
-# The reference case of the 4-UPS-RPS study: geometry G1 of reference-geometry, the paper's circle
+# The reference case of the 4-UPS-RPS study: geometry G1 of docs/reference-geometry.md, the paper's circle
 # (17), steel links of radius 20 mm, an aluminium platform of 36.28 kg. SI units throughout
 # (m, kg, s, rad, Pa, Hz). Every key is explained in config/README.md.
 name: reference

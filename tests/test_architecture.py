@@ -5,6 +5,8 @@ The import graph is read from the source with :mod:`ast` (:mod:`elastokin.import
 bodies included, so a cycle cannot hide behind a function-level import.
 """
 
+import importlib
+import re
 import shutil
 import subprocess
 import sys
@@ -206,3 +208,46 @@ def test_the_digests_of_the_stages_differ_and_are_stable():
     digests = _digests(PACKAGE)
     assert len(set(digests.values())) == len(digests)
     assert digests == _digests(PACKAGE)
+
+
+# ---- every reference points to something that ships ----------------------------------------
+
+_DOTTED = re.compile(r"\belastokin(?:\.[A-Za-z_][A-Za-z0-9_]*)+")
+_PATH = re.compile(r"\b(?:docs|config|tests|workflow|benchmarks|profiles)/[\w./-]*\w\.(?:md|py|yaml|smk|rst)\b")
+
+
+def _documents():
+    yield from (ROOT / name for name in ("README.md", "Snakefile"))
+    yield from (ROOT / "config").glob("*.md")
+    yield from (ROOT / "docs").glob("*.md")
+    yield from (ROOT / "workflow").rglob("*.smk")
+    yield from (p for p in PACKAGE.rglob("*") if p.suffix in (".py", ".j2", ".yaml")
+                and "__pycache__" not in p.parts)
+    yield from (ROOT / "config").glob("*.yaml")
+
+
+def _resolves(ref: str) -> bool:
+    parts = ref.split(".")
+    for k in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:k]))
+        except ImportError:
+            continue
+        try:
+            for name in parts[k:]:
+                obj = getattr(obj, name)
+        except AttributeError:
+            return False
+        return True
+    return False
+
+
+def test_every_reference_to_code_or_a_file_points_to_something_that_ships():
+    broken = []
+    for doc in _documents():
+        text = doc.read_text(encoding="utf-8")
+        broken += [f"{doc.relative_to(ROOT)}: {ref}" for ref in set(_DOTTED.findall(text))
+                   if not _resolves(ref.rstrip("."))]
+        broken += [f"{doc.relative_to(ROOT)}: {path}" for path in set(_PATH.findall(text))
+                   if not (ROOT / path).exists()]
+    assert not broken, "\n".join(sorted(broken))

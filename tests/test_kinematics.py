@@ -2,7 +2,7 @@
 
 Truths: finite differences of the position solution (fourth-order central, h = 1e-3 s, error well
 below the 1e-7 tolerance for these slow histories), the tables and ranges of
-/work/shared/reference-geometry.md, and closed-form identities (d = L e, virtual power).
+docs/reference-geometry.md, and closed-form identities (d = L e, virtual power).
 """
 
 import re
@@ -23,7 +23,7 @@ from elastokin.model.kinematics import (
 )
 from elastokin.model.trajectory import _pose_history, circle
 
-# Reference geometry G1 (reference-geometry.md), built from its formula.
+# Reference geometry G1 (docs/reference-geometry.md), built from its formula.
 BASE_RADIUS = 0.50  # R_b, m
 PLATFORM_RADIUS = 0.30  # r_p, m
 BASE_ANGLES = np.deg2rad([0.0, 72.0, 144.0, -144.0, -72.0])  # theta_k
@@ -80,7 +80,7 @@ def wavy_poses(t):
 
 
 def test_geometry_matches_the_reference_table():
-    # reference-geometry.md, table "Joint coordinates, geometry G1" (4 decimals printed).
+    # docs/reference-geometry.md, table "Joint coordinates, geometry G1" (4 decimals printed).
     A, b = geometry()
     A_table = [
         (0, -0.5000, 0),
@@ -239,7 +239,7 @@ def test_shifted_circle_violates_the_rps_constraint_and_is_refused():
 
 
 def test_limb_lengths_along_the_whole_circle_match_the_reference_ranges():
-    # reference-geometry.md: limb lengths 0.891-1.022 m, exposed length 0.221-0.352 m, largest
+    # docs/reference-geometry.md: limb lengths 0.891-1.022 m, exposed length 0.221-0.352 m, largest
     # limb tilt from X 23.7 deg, "checked along the whole circle".
     A, b = geometry()
     kin = inverse_kinematics(whole_circle(), A, b)
@@ -255,7 +255,7 @@ def test_limb_lengths_along_the_whole_circle_match_the_reference_ranges():
 
 
 def test_condition_number_along_the_whole_circle():
-    # reference-geometry.md states 6.0-6.5 for the 6x6 wrench matrix. With moments about B in
+    # docs/reference-geometry.md states 6.0-6.5 for the 6x6 wrench matrix. With moments about B in
     # metres (L_c = 1 m) this geometry gives 15.7-16.7; the stated range is reproduced only with a
     # characteristic length near a quarter of a metre (L_c = 0.25 m gives 6.05-6.43; the L_c that
     # minimises the condition number, about 0.233 m, gives 5.94-6.31). Both are asserted here so
@@ -312,7 +312,7 @@ def test_stroke_violation_at_a_later_time_names_that_time():
 
 
 def test_untwisted_layout_is_singular_and_refused():
-    # reference-geometry.md: "no twist between base and platform angles" is singular. With
+    # docs/reference-geometry.md: "no twist between base and platform angles" is singular. With
     # delta_k = 0 and R = Rz(pi/2), R b_k = (r_p / R_b) A_k, so every limb line A_k + s (S_k - A_k)
     # passes through the point p / (1 - r_p / R_b): five concurrent lines span only the three forces
     # through that point, and with the R-P-S constraint the wrench matrix has rank 4.

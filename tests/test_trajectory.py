@@ -95,7 +95,7 @@ def test_rotation_matrix_broadcasts_over_leading_axes():
 
 
 def test_paper_home_orientation_is_a_quarter_turn_about_z():
-    # reference-geometry.md: the pose (0, 0, pi/2) gives R0 = Rz(pi/2).
+    # docs/reference-geometry.md: the pose (0, 0, pi/2) gives R0 = Rz(pi/2).
     np.testing.assert_allclose(rotation_matrix(PAPER_ORIENTATION), rot_z(np.pi / 2), atol=1e-16)
 
 

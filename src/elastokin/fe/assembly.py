@@ -229,7 +229,7 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     transfer = tip_transfer(frames, kin.arm)
 
     # Nominal acceleration of the link's material points: linear in the distance s from A_m,
-    # a(s) = L̈ e + 2 L̇ ė + s ë (DESIGN §2), so nodal values and one slope describe it exactly.
+    # a(s) = L̈ e + 2 L̇ ė + s ë (docs/model.md §2), so nodal values and one slope describe it exactly.
     s_nodes = l_o + exposed[..., None] * link.node_fraction          # (n_t, n_l, n_nodes)
     a_nodes = kin.point_acceleration(s_nodes)
     field = mechanism.gravity - a_nodes                                # (n_t, n_l, n_nodes, 3)

@@ -1,8 +1,8 @@
 """OpenSeesPy model of the structure that elastokin analyses at a fixed pose (cross-check).
 
 This module is deliberately outside the solver: it rebuilds the instantaneous structure of
-DESIGN §3–§4 from the case's raw data (joint points, pose, lengths, material, section) with
-OpenSees elements and constraints, and never uses elastokin's kinematics, frames, element
+``docs/model.md`` §5–§6 from the case's raw data (joint points, pose, lengths, material,
+section) with OpenSees elements and constraints, and never uses elastokin's kinematics, frames, element
 matrices or assembly. The elastokin side of each comparison is read from the public solver API
 (:func:`elastokin_at_pose`, :func:`elastokin_tip_forces`, :func:`elastokin_node_motion`).
 

@@ -57,7 +57,7 @@ def case_at_pose(angle: float, radius: float, element: str, elements_per_link: i
 
 
 def rotation_xyz(orientation) -> np.ndarray:
-    """R = Rz(γ) Ry(β) Rx(α) for orientation (α, β, γ), rad (DESIGN §1, fixed-axis X-Y-Z)."""
+    """R = Rz(γ) Ry(β) Rx(α) for orientation (α, β, γ), rad (docs/model.md §1, fixed-axis X-Y-Z)."""
     a, b, g = (float(x) for x in orientation)
     ca, sa, cb, sb, cg, sg = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(g), np.sin(g)
     Rx = np.array([[1, 0, 0], [0, ca, -sa], [0, sa, ca]])

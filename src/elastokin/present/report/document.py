@@ -61,7 +61,7 @@ ASSUMPTIONS = (
     (
         "The paper does not publish its joint coordinates, platform inertia, copper data or sweep "
         "ranges: the reference geometry (G1), the disc inertia, handbook copper data and the sweep "
-        "values are documented assumptions (reference-geometry.md)."
+        "values are documented assumptions (docs/reference-geometry.md in the repository)."
     ),
 )
 
