@@ -8,6 +8,10 @@ attributes that record when (``created``) and with which source a file was made;
 and marker ids in order of appearance (matplotlib draws them at random unless ``svg.hashsalt``
 is set). The report (HTML, PDF) and the logs are left
 out: they carry the time of the run and the source digests. Exit status 1 when anything differs.
+
+With ``--atol A`` the datasets' numbers may differ by A relative to each variable's largest
+magnitude (round-off of a changed summation order) and the tables' by as much relative to
+each value.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import re
 import sys
 from pathlib import Path
 
+import numpy as np
 import xarray as xr
 
 VOLATILE_ATTRS = ("created",)
@@ -37,7 +42,50 @@ def _svg(data: bytes) -> bytes:
     return _CLIP_ID.sub(lambda m: ids.setdefault(m.group(0), b"clip%d" % len(ids)), data)
 
 
-def compare(old: Path, new: Path) -> list[str]:
+def _attrs_close(a: dict, b: dict, atol: float, where: str) -> None:
+    assert set(a) == set(b), f"{where}: different attributes"
+    for key in a:
+        x, y = np.asarray(a[key]), np.asarray(b[key])
+        if np.issubdtype(x.dtype, np.number) and np.issubdtype(y.dtype, np.number):
+            scale = float(np.abs(x).max()) if x.size else 0.0
+            # a residual attribute of round-off size (1e-17) is compared on the scale of 1
+            assert np.allclose(x, y, rtol=0, atol=atol * max(scale, 1e-3)), f"{where}.{key}"
+        else:
+            assert a[key] == b[key], f"{where}.{key}"
+
+
+def _close(x: xr.Dataset, y: xr.Dataset, atol: float) -> None:
+    """assert_identical up to ``atol`` × max |variable| in the numbers."""
+    _attrs_close(x.attrs, y.attrs, atol, "attributes")
+    assert set(x.variables) == set(y.variables), "different variables"
+    for name in x.variables:
+        a, b = x[name], y[name]
+        assert a.dims == b.dims, f"{name}: dimensions"
+        _attrs_close(a.attrs, b.attrs, atol, name)
+        if np.issubdtype(a.dtype, np.number):
+            scale = float(np.nanmax(np.abs(a.values))) if a.size else 0.0
+            np.testing.assert_allclose(a.values, b.values, rtol=0, atol=atol * max(scale, 1e-300),
+                                       err_msg=name)
+        else:
+            assert (a.values == b.values).all(), name
+
+
+def _tables_close(old: Path, new: Path, atol: float) -> bool:
+    import pandas as pd
+
+    a, b = pd.read_csv(old), pd.read_csv(new)
+    if list(a.columns) != list(b.columns) or a.shape != b.shape:
+        return False
+    for column in a.columns:
+        if pd.api.types.is_numeric_dtype(a[column]):
+            if not np.allclose(a[column], b[column], rtol=atol, atol=0, equal_nan=True):
+                return False
+        elif not (a[column].fillna("") == b[column].fillna("")).all():
+            return False
+    return True
+
+
+def compare(old: Path, new: Path, atol: float = 0.0) -> list[str]:
     """The relative paths that differ or exist on one side only."""
     def files(root):
         return {p.relative_to(root) for p in root.rglob("*")
@@ -50,11 +98,17 @@ def compare(old: Path, new: Path) -> list[str]:
         if rel.suffix == ".nc":
             with xr.open_dataset(old / rel) as x, xr.open_dataset(new / rel) as y:
                 try:
-                    xr.testing.assert_identical(_strip(x.load()), _strip(y.load()))
+                    if atol:
+                        _close(_strip(x.load()), _strip(y.load()), atol)
+                    else:
+                        xr.testing.assert_identical(_strip(x.load()), _strip(y.load()))
                 except AssertionError as exc:
                     problems.append(f"differs: {rel}: {str(exc).splitlines()[0]}")
         elif rel.suffix == ".svg":
             if _svg((old / rel).read_bytes()) != _svg((new / rel).read_bytes()):
+                problems.append(f"differs: {rel}")
+        elif atol and rel.suffix == ".csv":
+            if not _tables_close(old / rel, new / rel, atol):
                 problems.append(f"differs: {rel}")
         elif (old / rel).read_bytes() != (new / rel).read_bytes():
             problems.append(f"differs: {rel}")
@@ -65,8 +119,10 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("old", type=Path)
     parser.add_argument("new", type=Path)
+    parser.add_argument("--atol", type=float, default=0.0,
+                        help="relative tolerance of the numbers (default 0: identical)")
     args = parser.parse_args(argv)
-    problems = compare(args.old, args.new)
+    problems = compare(args.old, args.new, args.atol)
     n = sum(1 for p in args.old.rglob("*") if p.is_file()
             and p.relative_to(args.old).parts[0] not in SKIP)
     for p in problems:

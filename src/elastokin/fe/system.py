@@ -45,6 +45,22 @@ class SystemAssembler:
         n_l = self.structure.element_length.shape[1]
         return 6 + n_l * self.link.free.size
 
+    def kernel_arrays(self) -> dict:
+        """The arrays the compiled whole-trajectory kernels read (:mod:`elastokin.solve.compiled`),
+        contiguous: length powers (n_t, n_l, P), ``is_mass`` (P,), the power ``stack``, the
+        free-block size ``n_f`` and half-bandwidth ``w``, tip ``transfer`` (n_t, n_l, 3, 6),
+        ``platform_mass`` (n_t, 6, 6), scale vectors ``t``, ``s`` (n_t, n_l, N) and the link's
+        kernel ``order``, ``M_band``, ``K_band``, ``free`` and ``tip`` positions."""
+        tables = self._tables
+        c = np.ascontiguousarray
+        return {"length_powers": c(self._length_powers, dtype=float),
+                "is_mass": c(tables.is_mass, dtype=float), "stack": c(tables.stack, dtype=float),
+                "n_f": int(self.link.free.size), "w": int(tables.w),
+                "transfer": self._transfer, "platform_mass": self._platform_mass,
+                "t": c(self._t, dtype=float), "s": c(self._s, dtype=float),
+                "order": tables.order, "M_band": tables.M_band, "K_band": tables.K_band,
+                "free": tables.free_position, "tip": tables.tip_position}
+
     def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""
         return self._t[k], self._s[k]

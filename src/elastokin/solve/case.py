@@ -22,8 +22,9 @@ from ..model import kinematics, trajectory
 from ..model.config import Case
 from ..model.materials import Material, Section
 from ..model.spatial import cross
+from .compiled import energy_balance_trajectory, integrate_trajectory
 from .modal import natural_frequencies
-from .newmark import EnergyBalance, Rayleigh, energy_balance, integrate
+from .newmark import EnergyBalance, Rayleigh, initial_acceleration
 from .stress import equivalent_stress
 
 
@@ -226,19 +227,17 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     n = assembler.n_dof
     loads = assembler.loads()
 
-    def system(k):
-        return assembler.step(k, damping, loads[k])
-
     if integ.initial_state == "static":
         u0, v0, a0 = quasi_static_start(case, n)
     else:
-        u0, v0, a0 = np.zeros(n), np.zeros(n), None
-    history = integrate(system, n_steps, integ.time_step, u0, v0, a0_initial=a0,
-                        beta=integ.beta, gamma=integ.gamma, progress=progress)
-
+        u0, v0 = np.zeros(n), np.zeros(n)
+        a0 = initial_acceleration(assembler.step(0, damping, loads[0]), u0, v0)
+    # the whole trajectory in one compiled loop, and its energy balance in one compiled pass
+    history = integrate_trajectory(assembler, loads, integ.time_step, u0, v0, a0,
+                                   beta=integ.beta, gamma=integ.gamma, damping=damping,
+                                   progress=progress)
     steps = np.arange(n_steps + 1)
-    balance = energy_balance(history, loads, lambda X: assembler.product("M", X, steps),
-                             lambda X: assembler.product("K", X, steps), damping)
+    balance = energy_balance_trajectory(assembler, history, loads, damping)
     strains = assembler.strains(history.displacement, steps)
     sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
                               G=mech.link_material.shear_modulus, r=mech.section.radius,

@@ -1,0 +1,296 @@
+"""The whole trajectory of a case in compiled code: Newmark-β steps of the KED system and the
+terms of its energy balance, with no Python per step.
+
+Each step does what :func:`elastokin.solve.newmark.integrate` does with a
+:class:`~elastokin.fe.system.KedStep` (the same kernels, called from one compiled loop):
+
+1. the effective matrix K̂ = (a_0 + a_1 α) M_q + (1 + a_1 β_R) K_q, with Rayleigh C_q = α M_q +
+   β_R K_q, from the element-length powers of the instant and the stacked reference blocks
+   (one small product, :func:`elastokin.fe.link_kernels.tip_blocks_to_arrow`);
+2. the right-hand side Q̂ = Q_{n+1} + M_q (a_0 u_n + a_2 u̇_n + a_3 ü_n) + C_q (a_1 u_n + a_4 u̇_n +
+   a_5 ü_n), multiplied through the links (:func:`elastokin.fe.link_kernels.link_products`);
+3. the banded Cholesky factorization of the links and of the Schur complement onto the
+   platform, and the solve (:func:`elastokin.fe.kernels.arrow_factor_solve`);
+4. the Newmark update of ü and u̇ (Bathe §9.2.4; notation of :mod:`elastokin.solve.newmark`).
+
+:func:`energy_terms` is the energy balance's one pass over the history: the products with M_q,
+K_q of every instant applied to the state of that instant and of its neighbours, reduced to the
+per-step scalars of :func:`elastokin.solve.newmark.energy_balance` (no (n_t, n_dof) products
+are kept).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import SingularConfigurationError
+from ..fe.kernels import arrow_factor_solve, njit, sym_band_matvec
+from ..fe.link_kernels import _gather_link, _scatter_link, link_products, tip_blocks_to_arrow
+from ..fe.system import SystemAssembler
+from .newmark import EnergyBalance, NewmarkResult, Rayleigh
+
+
+@njit(cache=True)
+def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers, stack, n_f, w,
+                  transfer, platform_mass, t, s, order, M_band, K_band, free, tip,
+                  c, c_mass, ray_a, ray_b):
+    """Steps ``first`` … ``last − 1`` → ``first + 1`` … ``last`` of the Newmark integration of
+    the KED system, in place in U, V, A (n_t, n_dof), from the state in row ``first``.
+
+    ``c`` holds a_0 … a_5, dt (1 − γ), dt γ; ``weights_of_powers`` (P,) the weights of the
+    stiffness and mass powers in K̂; ``c_mass`` the weight of M_q in K̂ (for the platform's
+    mass). Returns (0, 0) or (the step, 1 + the pivot) where K̂ was not positive definite.
+    """
+    n = U.shape[1]
+    zero = np.zeros(n)
+    n_l, P = length_powers.shape[1], length_powers.shape[2]
+    weights = np.empty((n_l, P))
+    xm = np.empty(n)
+    xd = np.empty(n)
+    inertia = np.empty(n)
+    u = U[first].copy()
+    v = V[first].copy()
+    a = A[first].copy()
+    for k in range(first + 1, last + 1):
+        for m in range(n_l):
+            for p in range(P):
+                weights[m, p] = length_powers[k, m, p] * weights_of_powers[p]
+        blocks = np.dot(weights, stack)
+        head, coupling, band = tip_blocks_to_arrow(blocks, n_f, w, transfer[k],
+                                                   c_mass * platform_mass[k])
+        for i in range(n):
+            inertia[i] = c[2] * v[i] + c[3] * a[i]
+            xm[i] = c[0] * u[i] + inertia[i]
+            xd[i] = c[1] * u[i] + c[4] * v[i] + c[5] * a[i]
+        rhs = loads[k] + link_products(t[k], s[k], order, M_band, K_band, free, tip,
+                                       transfer[k], platform_mass[k], xm, xd, zero, ray_a,
+                                       ray_b)
+        x, status = arrow_factor_solve(head, coupling, band, rhs)
+        if status:
+            return k, status
+        for i in range(n):
+            a_new = c[0] * (x[i] - u[i]) - inertia[i]
+            v[i] = v[i] + (c[6] * a[i] + c[7] * a_new)
+            u[i] = x[i]
+            a[i] = a_new
+        U[k] = u
+        V[k] = v
+        A[k] = a
+    return 0, 0
+
+
+@njit(cache=True)
+def _product(scale, order, band, free, tip, T, x, z, y, out):
+    """out = Σ_links Gᵀ diag(c) Â diag(c) G x for one instant (the link part of A_q x)."""
+    n_l, N = scale.shape
+    n_f = free.size
+    out[:] = 0.0
+    for m in range(n_l):
+        off = 6 + m * n_f
+        _gather_link(x, off, free, tip, T[m], z)
+        for i in range(N):
+            z[i] *= scale[m, order[i]]
+            y[i] = 0.0
+        sym_band_matvec(band, z, y)
+        for i in range(N):
+            y[i] *= scale[m, order[i]]
+        _scatter_link(y, off, free, tip, T[m], out)
+
+
+@njit(cache=True)
+def _platform(M0, x, out):
+    for i in range(6):
+        acc = 0.0
+        for j in range(6):
+            acc += M0[i, j] * x[j]
+        out[i] += acc
+
+
+@njit(cache=True)
+def _dot(x, y):
+    acc = 0.0
+    for i in range(x.size):
+        acc += x[i] * y[i]
+    return acc
+
+
+@njit(cache=True)
+def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfer,
+                 platform_mass, ray_a, ray_b):
+    """The per-instant terms of the energy balance in one pass over the history.
+
+    Returns ``terms`` (n_t, 6): kinetic ½ u̇ᵀMu̇, strain ½ uᵀKu, the dissipated work of the step
+    that ends at the instant, ½ (u_k − u_{k−1})ᵀ (C_{k−1} u̇_{k−1} + C_k u̇_k), the energy of the
+    previous state under this instant's matrices, ½ u̇_{k−1}ᵀ M_k u̇_{k−1} + ½ u_{k−1}ᵀ K_k u_{k−1},
+    the energy of this state under the previous instant's matrices, and the relative residual
+    |M ü + C u̇ + K u − Q| / max(|M ü|, |C u̇|, |K u|, |Q|) of the equations of motion.
+    """
+    n_t, n = U.shape
+    N = t.shape[2]
+    z = np.empty(N)
+    y = np.empty(N)
+    MV = np.empty(n)
+    MA = np.empty(n)
+    KU = np.empty(n)
+    KV = np.empty(n)
+    CV = np.empty(n)
+    tmp = np.empty(n)
+    tmp2 = np.empty(n)
+    terms = np.zeros((n_t, 6))
+    for k in range(n_t):
+        T = transfer[k]
+        M0 = platform_mass[k]
+        _product(t[k], order, M_band, free, tip, T, V[k], z, y, MV)
+        _platform(M0, V[k], MV)
+        _product(t[k], order, M_band, free, tip, T, A[k], z, y, MA)
+        _platform(M0, A[k], MA)
+        _product(s[k], order, K_band, free, tip, T, U[k], z, y, KU)
+        if ray_b != 0.0:
+            _product(s[k], order, K_band, free, tip, T, V[k], z, y, KV)
+        else:
+            KV[:] = 0.0
+        for i in range(n):
+            CV[i] = ray_a * MV[i] + ray_b * KV[i]
+        terms[k, 0] = 0.5 * _dot(V[k], MV)
+        terms[k, 1] = 0.5 * _dot(U[k], KU)
+        # dissipation: this instant's C u̇ enters the steps on either side of it
+        if k > 0:
+            for i in range(n):
+                tmp[i] = U[k, i] - U[k - 1, i]
+            terms[k, 2] += 0.5 * _dot(tmp, CV)
+        if k + 1 < n_t:
+            for i in range(n):
+                tmp[i] = U[k + 1, i] - U[k, i]
+            terms[k + 1, 2] += 0.5 * _dot(tmp, CV)
+        # the previous state under this instant's matrices
+        if k > 0:
+            _product(t[k], order, M_band, free, tip, T, V[k - 1], z, y, tmp)
+            _platform(M0, V[k - 1], tmp)
+            _product(s[k], order, K_band, free, tip, T, U[k - 1], z, y, tmp2)
+            terms[k, 3] = 0.5 * _dot(V[k - 1], tmp) + 0.5 * _dot(U[k - 1], tmp2)
+        # the next state under this instant's matrices
+        if k + 1 < n_t:
+            _product(t[k], order, M_band, free, tip, T, V[k + 1], z, y, tmp)
+            _platform(M0, V[k + 1], tmp)
+            _product(s[k], order, K_band, free, tip, T, U[k + 1], z, y, tmp2)
+            terms[k + 1, 4] = 0.5 * _dot(V[k + 1], tmp) + 0.5 * _dot(U[k + 1], tmp2)
+        r2 = 0.0
+        norms = np.zeros(4)
+        for i in range(n):
+            q = loads[k, i]
+            r = MA[i] + CV[i] + KU[i] - q
+            r2 += r * r
+            norms[0] += MA[i] * MA[i]
+            norms[1] += CV[i] * CV[i]
+            norms[2] += KU[i] * KU[i]
+            norms[3] += q * q
+        scale = max(np.sqrt(norms.max()), np.finfo(np.float64).tiny)
+        terms[k, 5] = np.sqrt(r2) / scale
+    return terms
+
+
+@dataclass(frozen=True)
+class _Arrays:
+    """The arrays of a :class:`~elastokin.fe.system.SystemAssembler` that the kernels read."""
+
+    length_powers: np.ndarray
+    is_mass: np.ndarray
+    stack: np.ndarray
+    n_f: int
+    w: int
+    transfer: np.ndarray
+    platform_mass: np.ndarray
+    t: np.ndarray
+    s: np.ndarray
+    order: np.ndarray
+    M_band: np.ndarray
+    K_band: np.ndarray
+    free: np.ndarray
+    tip: np.ndarray
+
+
+def _arrays(asm: SystemAssembler) -> _Arrays:
+    return _Arrays(**asm.kernel_arrays())
+
+
+def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0, v0, a0, *,
+                         beta: float = 0.25, gamma: float = 0.5, damping: Rayleigh | None = None,
+                         progress=None, block: int = 2000) -> NewmarkResult:
+    """Newmark-β integration of the KED system of ``asm`` over every instant of its history.
+
+    The same algorithm and arithmetic as :func:`elastokin.solve.newmark.integrate` with
+    :meth:`~elastokin.fe.system.SystemAssembler.step` (equal to round-off), compiled as one loop;
+    the steps run in blocks of ``block`` so that ``progress`` (called with the last step done)
+    can follow a long trajectory.
+
+    Parameters
+    ----------
+    asm : SystemAssembler
+    loads : ndarray (n_t, n_dof)
+        Q_q at every instant (:meth:`~elastokin.fe.system.SystemAssembler.loads`).
+    dt : float
+        Time step, s.
+    u0, v0, a0 : array_like (n_dof,)
+        Initial state; ``a0`` the initial acceleration (required: the compiled path has no
+        default, see :func:`elastokin.solve.newmark.initial_acceleration`).
+    beta, gamma : float
+        Newmark parameters.
+    damping : Rayleigh or None
+
+    Raises
+    ------
+    SingularConfigurationError
+        K̂ is not positive definite at some step.
+    """
+    arr = _arrays(asm)
+    n_t, n = loads.shape
+    c = np.array([1 / (beta * dt**2), gamma / (beta * dt), 1 / (beta * dt),
+                  1 / (2 * beta) - 1, gamma / beta - 1, dt * (gamma / (2 * beta) - 1),
+                  dt * (1 - gamma), dt * gamma])
+    ray_a, ray_b = (0.0, 0.0) if damping is None else (float(damping.a), float(damping.b))
+    c_mass, c_stiffness = c[0] + c[1] * ray_a, 1.0 + c[1] * ray_b
+    weights_of_powers = c_stiffness + (c_mass - c_stiffness) * arr.is_mass
+    U = np.empty((n_t, n))
+    V, A = np.empty_like(U), np.empty_like(U)
+    U[0], V[0], A[0] = u0, v0, a0
+    loads = np.ascontiguousarray(loads, dtype=float)
+    for first in range(0, n_t - 1, block):
+        last = min(first + block, n_t - 1)
+        step, status = newmark_steps(
+            first, last, U, V, A, loads, arr.length_powers, weights_of_powers, arr.stack,
+            arr.n_f, arr.w, arr.transfer, arr.platform_mass, arr.t, arr.s, arr.order,
+            arr.M_band, arr.K_band, arr.free, arr.tip, c, c_mass, ray_a, ray_b)
+        if status:
+            raise SingularConfigurationError(
+                f"the system matrix is not positive definite at step {step} (pivot "
+                f"{status - 1}): singular configuration")
+        if progress is not None:
+            progress(last)
+    return NewmarkResult(U, V, A)
+
+
+def energy_balance_trajectory(asm: SystemAssembler, history: NewmarkResult, loads: np.ndarray,
+                              damping: Rayleigh | None = None) -> EnergyBalance:
+    """:func:`elastokin.solve.newmark.energy_balance` of a history of ``asm``, from one compiled
+    pass (:func:`energy_terms`); equal to it to round-off."""
+    arr = _arrays(asm)
+    U, V, A = history.displacement, history.velocity, history.acceleration
+    ray_a, ray_b = (0.0, 0.0) if damping is None else (float(damping.a), float(damping.b))
+    terms = energy_terms(U, V, A, np.ascontiguousarray(loads, dtype=float), arr.t, arr.s,
+                         arr.order, arr.M_band, arr.K_band, arr.free, arr.tip, arr.transfer,
+                         arr.platform_mass, ray_a, ray_b)
+    kinetic, strain = terms[:, 0], terms[:, 1]
+    dU = np.diff(U, axis=0)
+    external = np.concatenate([[0.0], np.cumsum(np.einsum("ti,ti->t", dU,
+                                                          (loads[1:] + loads[:-1]) / 2))])
+    dissipated = np.cumsum(terms[:, 2])
+    energy = kinetic + strain
+    step_work = 0.5 * ((terms[:, 3] - np.concatenate([[energy[0]], energy[:-1]]))
+                       + (energy - terms[:, 4]))
+    step_work[0] = 0.0
+    parametric = np.cumsum(step_work)
+    residual = energy - energy[0] - (external - dissipated + parametric)
+    return EnergyBalance(kinetic, strain, external, dissipated, parametric, residual,
+                         terms[:, 5].copy())
