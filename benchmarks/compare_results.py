@@ -25,7 +25,7 @@ import numpy as np
 import xarray as xr
 
 VOLATILE_ATTRS = ("created",)
-SKIP = ("logs", "report")
+SKIP = ("logs", "report", ".cache")
 
 
 def _strip(ds: xr.Dataset) -> xr.Dataset:
@@ -44,14 +44,14 @@ def _svg(data: bytes) -> bytes:
 
 def _attrs_close(a: dict, b: dict, atol: float, where: str) -> None:
     assert set(a) == set(b), f"{where}: different attributes"
-    for key in a:
-        x, y = np.asarray(a[key]), np.asarray(b[key])
+    for key, value in a.items():
+        x, y = np.asarray(value), np.asarray(b[key])
         if np.issubdtype(x.dtype, np.number) and np.issubdtype(y.dtype, np.number):
             scale = float(np.abs(x).max()) if x.size else 0.0
             # a residual attribute of round-off size (1e-17) is compared on the scale of 1
             assert np.allclose(x, y, rtol=0, atol=atol * max(scale, 1e-3)), f"{where}.{key}"
         else:
-            assert a[key] == b[key], f"{where}.{key}"
+            assert value == b[key], f"{where}.{key}"
 
 
 def _close(x: xr.Dataset, y: xr.Dataset, atol: float) -> None:

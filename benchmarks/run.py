@@ -178,7 +178,7 @@ def study_time(configfile: str | None, repeat: int = 1) -> dict:
             cmd = [shutil.which("snakemake") or "snakemake", "--cores", "2", "-d", tmp, "-s",
                    str(ROOT / "Snakefile"), "--quiet"]
             if configfile:
-                cmd += ["--configfile", str(ROOT / configfile), "--replace-workflow-config"]
+                cmd += ["--config", f"study={ROOT / configfile}"]
             start = time.perf_counter()
             proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
             runs.append(time.perf_counter() - start)

@@ -1,7 +1,7 @@
 # A tiny study for the end-to-end test (tests/test_workflow.py): three cases on a coarse mesh and
-# a short trajectory, one figure of each kind, and a small validation chapter. Run it in a scratch directory instead of
-# config/config.yaml (--replace-workflow-config: do not merge it into config/config.yaml):
-#   snakemake -d SCRATCH --configfile config/tiny.yaml --replace-workflow-config --cores 2
+# a short trajectory, one figure of each kind, and a small validation chapter. Run it in a
+# scratch directory instead of config/config.yaml (the same command works on a cluster):
+#   snakemake -d SCRATCH --config study=$PWD/config/tiny.yaml --cores 2
 base_case: reference.yaml
 overrides:
   integration.time_step: 1.0e-3      # s

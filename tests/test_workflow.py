@@ -26,8 +26,9 @@ pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake is not inst
 
 
 def snakemake(workdir, configfile, *targets, check=True):
-    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-d", str(workdir), "--configfile",
-           str(configfile), "--replace-workflow-config", "--cores", "2", *targets]
+    # the study file chosen the way that works on a cluster too: one --config key
+    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-d", str(workdir), "--config",
+           f"study={Path(configfile).resolve()}", "--cores", "2", *targets]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600,
                           check=False)
     if check and proc.returncode != 0:
@@ -162,8 +163,17 @@ def test_a_failing_case_stops_only_its_dependants(tmp_path):
     proc = snakemake(tmp_path, path, "results/sweeps/stroke.nc", check=False)
     assert proc.returncode != 0
     bad = "mechanism_max_length-0.95"
-    log = (tmp_path / "results" / "logs" / "cases" / f"{bad}.log").read_text()
-    assert "elastokin: error:" in log and "0.95" in log
+    # both cases are one chunk: its log names the refused case and its reason
+    log = (tmp_path / "results" / "logs" / "cases" / "cases.0.log").read_text()
+    assert f"elastokin: error: {bad}:" in log and "0.95" in log
     assert not (tmp_path / "results" / "cases" / f"{bad}.nc").exists()
-    assert (tmp_path / "results" / "cases" / "base.nc").is_file()  # the other case is intact
     assert not (tmp_path / "results" / "sweeps" / "stroke.nc").exists()
+    # the case that succeeded is not lost: it waits in the case cache ...
+    assert len(list((tmp_path / "results" / ".cache" / "cases").glob("base.*.nc"))) == 1
+    # ... and once the bad value is dropped, a rerun takes it from there instead of computing it
+    config["sweeps"]["stroke"]["parameters"]["mechanism.max_length"] = [1.451]
+    path.write_text(yaml.safe_dump(config))
+    snakemake(tmp_path, path, "results/sweeps/stroke.nc")
+    assert "base: from the cache" in (tmp_path / "results" / "logs" / "cases" /
+                                      "cases.0.log").read_text()
+    assert (tmp_path / "results" / "sweeps" / "stroke.nc").is_file()

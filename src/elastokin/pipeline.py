@@ -7,6 +7,10 @@ figures and the report, in the workflow's layout of ``results/``.
 
 from __future__ import annotations
 
+import hashlib
+import json
+import os
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -15,11 +19,96 @@ from joblib import Parallel, delayed
 
 from .io.netcdf import write_dataset
 from .io.tables import write_table
-from .solve.run import run_case
+from .model.config import build_case
+from .solve.run import run
 from .study.claims import evaluate_claims, write_claims
-from .study.indicators import indicator_table
+from .study.indicators import case_indicators, indicator_table
 from .study.spec import BASE, build_study, load_study, study_meta
 from .study.sweeps import combine_sweep
+
+
+def case_key(settings: dict, indicators_only: bool, solver_source: str) -> str:
+    """What a case's dataset is a function of: its settings, what it stores and the solver's
+    source (:func:`elastokin.provenance.source_digest`), as a SHA-256 prefix."""
+    text = json.dumps({"settings": settings, "indicators_only": bool(indicators_only),
+                       "solver": solver_source}, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def _cached(cache: Path, name: str, key: str) -> Path:
+    return cache / f"{name}.{key}.nc"
+
+
+def _link(source: Path, target: Path) -> None:
+    """``target`` becomes the same file as ``source`` (a hard link; a copy where links fail),
+    atomically."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = target.with_name(f".{target.name}.link")
+    tmp.unlink(missing_ok=True)
+    try:
+        os.link(source, tmp)
+    except OSError:
+        shutil.copyfile(source, tmp)
+    os.replace(tmp, target)
+
+
+def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] | None = None,
+              cache: str | Path | None = None, log=print) -> list[Path]:
+    """Simulate the cases of one chunk in this process, one after the other: case ``i`` from
+    its settings (plain data) into ``outputs[i]``, its full dataset or, where
+    ``indicators_only[i]``, its indicators only (:func:`~elastokin.study.indicators.case_indicators`).
+
+    The imports and the compiled kernels are loaded once for the whole chunk, and each dataset
+    is written atomically as soon as its case is done. With a ``cache`` folder, each finished
+    dataset is also kept there under its :func:`case_key`, and a case whose key is there is
+    taken from it instead of computed: when one case of a chunk fails (and the workflow removes
+    the chunk's outputs), the cases already done are not lost, and a rerun computes only what
+    is missing. A failing case does not stop the others; the first error is raised at the end.
+    ``log`` receives one line a case.
+    """
+    import time
+
+    from .errors import ElastokinError
+    from .provenance import source_digest
+
+    if len(outputs) != len(settings):
+        raise ValueError(f"run_chunk: expected one output per case ({len(settings)}), got "
+                         f"{len(outputs)}")
+    indicators_only = indicators_only or [False] * len(settings)
+    solver = source_digest("solver") if cache is not None else ""
+    written, failed = [], []
+    for case_settings, output, reduce in zip(settings, outputs, indicators_only):
+        output = Path(output)
+        name = case_settings.get("name", output.stem)
+        key = case_key(case_settings, reduce, solver)
+        if cache is not None and _cached(Path(cache), name, key).is_file():
+            _link(_cached(Path(cache), name, key), output)
+            written.append(output)
+            log(f"{name}: from the cache ({key}) -> {output}")
+            continue
+        start = time.perf_counter()
+        try:
+            case = build_case(case_settings)
+            ds = run(case)
+        except ElastokinError as exc:
+            log(f"elastokin: error: {name}: {exc}")
+            failed.append(exc)
+            continue
+        summary = (f"{case.name}: {ds.sizes['time'] - 1} steps, {ds.attrs['n_dof']} DOF, "
+                   f"{time.perf_counter() - start:.2f} s; max |displacement error| "
+                   f"{float(ds.displacement_error_magnitude.max()) * 1e6:.3f} um, max "
+                   f"equivalent stress {float(ds.peak_equivalent_stress.max()) / 1e6:.3f} MPa")
+        if reduce:
+            ds = case_indicators(ds)
+        written.append(write_dataset(ds, output))
+        if cache is not None:
+            for old in Path(cache).glob(f"{name}.*.nc"):
+                old.unlink(missing_ok=True)
+            _link(output, _cached(Path(cache), name, key))
+        log(f"{summary} -> {output}{' (indicators)' if reduce else ''}")
+    if failed:
+        raise failed[0]
+    return written
 
 
 def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs: int = 1, *,
@@ -51,8 +140,12 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
         study = load_study(config)
     results = Path(results)
     paths = {name: results / "cases" / f"{name}.nc" for name in study.cases}
-    todo = [n for n in study.cases if overwrite or not paths[n].exists()]
-    Parallel(n_jobs=n_jobs)(delayed(run_case)(study.case_settings(n), paths[n]) for n in todo)
+    todo = {chunk: [n for n in cases if overwrite or not paths[n].exists()]
+            for chunk, cases in study.chunks.items()}
+    Parallel(n_jobs=n_jobs)(
+        delayed(run_chunk)([study.case_settings(n) for n in cases], [paths[n] for n in cases],
+                           [study.stores_indicators_only(n) for n in cases])
+        for cases in todo.values() if cases)
 
     sweep_paths, tables = {}, []
     for name, sweep in study.sweeps.items():

@@ -7,6 +7,7 @@ from pathlib import Path
 import elastokin
 from elastokin import provenance
 from elastokin.model.config import read_settings
+from snakemake.utils import validate
 from elastokin.present.validation_figures import VALIDATION_FIGURES
 from elastokin.study import spec as ek
 
@@ -23,12 +24,28 @@ def study_config_dir():
     return Path(workflow.basedir) / "config"
 
 
+def study_configuration():
+    """The study's configuration and the directory its paths resolve from.
+
+    `--config study=FILE` chooses a study file that replaces config/config.yaml as a whole
+    (FILE relative to the working directory, -d). It is one plain key, which Snakemake hands to
+    every job it starts (on a cluster too), so a job sees the same study as the workflow that
+    submitted it; without it, the study is config/config.yaml (merged with any --configfile).
+    """
+    if config.get("study"):
+        path = Path(config["study"]).resolve()
+        settings = read_settings(path)
+        validate(settings, "../schemas/config.schema.yaml")
+        return settings, path.parent
+    return {k: v for k, v in config.items() if k != "study"}, study_config_dir()
+
+
 # Byte-compile the package once, here: every job is a new Python process, and where Python
 # does not write its bytecode cache itself (PYTHONDONTWRITEBYTECODE, common in containers) each
 # would compile the package's source again (~0.25 s a job). A read-only install stays as it is.
 compileall.compile_dir(Path(elastokin.__file__).parent, quiet=2)
 
-STUDY = ek.build_study(config, study_config_dir())
+STUDY = ek.build_study(*study_configuration())
 # the source digest of each stage: a change to the code of a stage reruns what it made
 SOURCE = {part: provenance.source_digest(part) for part in provenance.STAGES}
 

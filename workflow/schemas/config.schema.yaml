@@ -81,6 +81,30 @@ properties:
     minProperties: 1
     propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
     additionalProperties: {$ref: "#/$defs/sweep"}
+  execution:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: how the cases run and what they store
+    properties:
+      chunk_size:
+        description: >
+          cases computed by one job (one process: imports and compiled kernels loaded once);
+          the cases of each sweep are cut into chunks of this size in the sweep's order
+        type: integer
+        minimum: 1
+        default: 16
+      store:
+        description: >
+          what a case dataset keeps: full histories, or its trend indicators only (for large
+          studies; the base case always keeps its histories)
+        enum: [full, indicators]
+        default: full
+  study:
+    type: string
+    description: >
+      a study configuration file that replaces this one (given on the command line,
+      --config study=FILE); the same on the cluster as locally
   claims:
     type: object
     additionalProperties: false

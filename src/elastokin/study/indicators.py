@@ -16,8 +16,7 @@ import xarray as xr
 from scipy.signal import butter, filtfilt
 
 from ..quantities import ERROR_QUANTITIES
-from .spec import BASE
-from .sweeps import CASE_PROPERTIES
+from .spec import BASE, CASE_PROPERTIES
 
 INDICATOR_COLUMNS = ("sweep", "case", "quantity", "statistic", "limb", "value", "units")
 
@@ -38,23 +37,8 @@ def indicator_table(ds, sweep_name: str | None = None):
     """
     sweep_name = sweep_name or ds.attrs.get("sweep", "")
     keys = json.loads(ds.attrs.get("sweep_parameters", "{}"))
-    reductions = []
-    for quantity in ERROR_QUANTITIES:
-        m = ds[f"{quantity}_magnitude"]
-        units = m.attrs.get("units", "")
-        reductions += [(quantity, "mean", m.mean("time"), units),
-                       (quantity, "max", m.max("time"), units),
-                       (quantity, "rms", np.sqrt((m ** 2).mean("time")), units)]
-    s = ds["max_equivalent_stress"]
-    reductions += [("equivalent_stress", "mean", s.mean("time"), "Pa"),
-                   ("equivalent_stress", "max", s.max("time"), "Pa")]
-    f1 = ds["natural_frequency"].sel(mode=1, drop=True)
-    reductions += [("first_natural_frequency", stat, getattr(f1, stat)("modal_time"), "Hz")
-                   for stat in ("mean", "min", "max")]
-    shares = dynamic_share(ds)
-    if shares is not None:
-        reductions += [("velocity_error", "dynamic_share", shares[0], "1"),
-                       ("acceleration_error", "dynamic_share", shares[1], "1")]
+    reductions = (stored_reductions(ds) if ds.attrs.get("store") == "indicators"
+                  else history_reductions(ds))
 
     # one row per case: its name, its parameter values and its properties
     dims = [d for d in keys if d in ds.dims]
@@ -86,6 +70,80 @@ def indicator_table(ds, sweep_name: str | None = None):
     props = [c for c in CASE_PROPERTIES if c in table.columns and c not in keys]
     return table[["sweep", "case", *keys, "quantity", "statistic", "limb", "value", "units",
                   *props]]
+
+
+def history_reductions(ds) -> list[tuple[str, str, xr.DataArray, str]]:
+    """The indicators of a dataset of full histories (a case, or a sweep of cases):
+    ``(quantity, statistic, values over the sweep's dimensions (and limb), units)``."""
+    reductions = []
+    for quantity in ERROR_QUANTITIES:
+        m = ds[f"{quantity}_magnitude"]
+        units = m.attrs.get("units", "")
+        reductions += [(quantity, "mean", m.mean("time"), units),
+                       (quantity, "max", m.max("time"), units),
+                       (quantity, "rms", np.sqrt((m ** 2).mean("time")), units)]
+    s = ds["max_equivalent_stress"]
+    reductions += [("equivalent_stress", "mean", s.mean("time"), "Pa"),
+                   ("equivalent_stress", "max", s.max("time"), "Pa")]
+    f1 = ds["natural_frequency"].sel(mode=1, drop=True)
+    reductions += [("first_natural_frequency", stat, getattr(f1, stat)("modal_time"), "Hz")
+                   for stat in ("mean", "min", "max")]
+    shares = dynamic_share(ds)
+    if shares is not None:
+        reductions += [("velocity_error", "dynamic_share", shares[0], "1"),
+                       ("acceleration_error", "dynamic_share", shares[1], "1")]
+    return reductions
+
+
+_STATISTIC_TEXT = {"mean": "mean over the trajectory of", "max": "maximum over the trajectory of",
+                   "rms": "RMS over the trajectory of", "min": "minimum over the trajectory of",
+                   "dynamic_share": "vibrating share of"}
+
+_QUANTITY_TEXT = {"displacement_error": "the platform's translational displacement error",
+                  "velocity_error": "the platform's translational velocity error",
+                  "acceleration_error": "the platform's translational acceleration error",
+                  "equivalent_stress": "the largest equivalent stress along the link",
+                  "first_natural_frequency": "the first natural frequency"}
+
+
+def indicator_variable(quantity: str, statistic: str) -> str:
+    """The name of an indicator's variable in a dataset of indicators only."""
+    return f"{quantity}__{statistic}"
+
+
+def case_indicators(ds: xr.Dataset) -> xr.Dataset:
+    """The dataset of one case reduced to its trend indicators (``store: indicators``).
+
+    It keeps the case's attributes (its configuration), the natural frequencies along the path
+    (small, and drawn in the frequency figures), each indicator of
+    :func:`history_reductions` as a variable ``<quantity>__<statistic>`` with units and long
+    name, and the balance figures of the validation chapter as attributes; ``store`` says it
+    holds indicators only. :func:`indicator_table` gives the same rows from it as from the full
+    dataset.
+    """
+    out = xr.Dataset(attrs={**ds.attrs, "store": "indicators"})
+    out["natural_frequency"] = ds["natural_frequency"]
+    for quantity, statistic, da, units in history_reductions(ds):
+        da = da.drop_vars([c for c in da.coords if c not in da.dims])
+        out[indicator_variable(quantity, statistic)] = da.assign_attrs(
+            units=units, long_name=f"{_STATISTIC_TEXT[statistic]} {_QUANTITY_TEXT[quantity]}",
+            quantity=quantity, statistic=statistic)
+    er = ds["equation_residual"].values
+    time = ds["time"].values
+    out.attrs.update({
+        "first_step_equation_residual": float(er[0]),
+        "max_equation_residual_after_start": float(er[1:].max()) if er.size > 1 else np.nan,
+        "time_step_s": float(time[1] - time[0]) if time.size > 1 else np.nan,
+        "n_steps": int(time.size - 1),
+    })
+    return out
+
+
+def stored_reductions(ds) -> list[tuple[str, str, xr.DataArray, str]]:
+    """The indicators of a dataset of indicators only, in the order they were stored (that of
+    :func:`history_reductions`)."""
+    return [(da.attrs["quantity"], da.attrs["statistic"], da, da.attrs.get("units", ""))
+            for da in ds.data_vars.values() if "quantity" in da.attrs and "statistic" in da.attrs]
 
 
 def dynamic_share(ds, trim: float = 0.05):

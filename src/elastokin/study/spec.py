@@ -24,7 +24,7 @@ import hashlib
 import itertools
 import json
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -43,6 +43,18 @@ DEFAULT_CLAIM_OPTIONS = {
     "pose_variation": 0.01,
 }
 """Thresholds of the claim tests (the schema's defaults; see config/README.md)."""
+
+CASE_PROPERTIES = {
+    "platform_mass_kg": ("kg", "platform mass"),
+    "link_radius_m": ("m", "link radius"),
+    "link_material": ("", "link material"),
+    "platform_material": ("", "platform material"),
+}
+"""Per-case attributes kept as coordinates along a sweep's dimensions: (units, long name)."""
+
+DEFAULT_EXECUTION = {"chunk_size": 16, "store": "full"}
+"""How the cases run: ``chunk_size`` cases a job, ``store`` ``full`` histories or
+``indicators`` only (the schema's defaults)."""
 
 
 
@@ -134,6 +146,8 @@ class Study:
     report: dict
     config: dict
     base_case_file: str
+    execution: dict = field(default_factory=lambda: dict(DEFAULT_EXECUTION))
+    chunks: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def case_settings(self, name: str) -> dict:
         """The full settings (plain data) of case ``name``."""
@@ -143,6 +157,17 @@ class Study:
         settings = apply_overrides(self.base_settings, self.cases[name])
         settings["name"] = name
         return settings
+
+    def chunk_of(self, case: str) -> str:
+        """The name of the chunk that computes ``case``."""
+        for chunk, cases in self.chunks.items():
+            if case in cases:
+                return chunk
+        raise ConfigError(f"case {case!r} is not in the study")
+
+    def stores_indicators_only(self, case: str) -> bool:
+        """Whether the dataset of ``case`` keeps its indicators only (never the base case)."""
+        return self.execution["store"] == "indicators" and case != BASE
 
     def sweep(self, name: str) -> Sweep:
         if name not in self.sweeps:
@@ -274,7 +299,7 @@ def build_study(config: dict, config_dir: str | Path = ".") -> Study:
     if not isinstance(config, dict):
         raise ConfigError(f"study configuration: expected a mapping of keys, got {config!r}")
     config = copy.deepcopy(config)
-    known = {"base_case", "overrides", "sweeps", "claims", "report"}
+    known = {"base_case", "overrides", "sweeps", "claims", "report", "execution"}
     unknown = sorted(set(config) - known)
     if unknown:
         raise ConfigError(f"study configuration: unknown key {unknown[0]!r}; expected one of: "
@@ -353,9 +378,45 @@ def build_study(config: dict, config_dir: str | Path = ".") -> Study:
                           f"{', '.join(DEFAULT_CLAIM_OPTIONS)}")
     report = {"title": "Kineto-elastodynamic study of the 4-UPS-RPS parallel robot",
               **(config.get("report") or {})}
+    execution = _execution(config.get("execution"))
     return Study(base_settings=base_settings, cases=cases, sweeps=sweeps, figures=figures,
                  claim_options=claims, report=report, config=config,
-                 base_case_file=str(base_file))
+                 base_case_file=str(base_file), execution=execution,
+                 chunks=_chunks(sweeps, execution["chunk_size"]))
+
+
+def _execution(spec) -> dict:
+    spec = {} if spec is None else spec
+    if not isinstance(spec, dict):
+        raise ConfigError(f"execution: expected a mapping with chunk_size and store, got {spec!r}")
+    unknown = sorted(set(spec) - set(DEFAULT_EXECUTION))
+    if unknown:
+        raise ConfigError(f"execution: unknown key {unknown[0]!r}; expected one of: "
+                          f"{', '.join(DEFAULT_EXECUTION)}")
+    out = {**DEFAULT_EXECUTION, **spec}
+    size = out["chunk_size"]
+    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
+        raise ConfigError(f"execution.chunk_size: expected an integer >= 1, got {size!r}")
+    if out["store"] not in ("full", "indicators"):
+        raise ConfigError(f"execution.store: expected 'full' or 'indicators', got "
+                          f"{out['store']!r}")
+    return out
+
+
+def _chunks(sweeps: dict[str, Sweep], size: int) -> dict[str, tuple[str, ...]]:
+    """The cases in chunks of at most ``size``: the cases in the order of the sweeps (each
+    once), cut into the fewest chunks of at most ``size``, of equal sizes to within one, named
+    ``cases.<k>``. A changed value changes one case in place, so it changes one chunk."""
+    ordered = list(dict.fromkeys(c for sweep in sweeps.values() for c in sweep.cases))
+    n_chunks = -(-len(ordered) // size)
+    base, extra = divmod(len(ordered), n_chunks)
+    chunks: dict[str, tuple[str, ...]] = {}
+    start = 0
+    for k in range(n_chunks):
+        stop = start + base + (1 if k < extra else 0)
+        chunks[f"cases.{k}"] = tuple(ordered[start:stop])
+        start = stop
+    return chunks
 
 
 def load_study(path: str | Path, overrides: dict | None = None) -> Study:

@@ -14,14 +14,8 @@ import numpy as np
 import xarray as xr
 
 from ..io.netcdf import read_dataset
-from .spec import BASE, Parameter, Sweep
-
-CASE_PROPERTIES = {  # per-case attributes kept as coordinates along the sweep's dimensions
-    "platform_mass_kg": ("kg", "platform mass"),
-    "link_radius_m": ("m", "link radius"),
-    "link_material": ("", "link material"),
-    "platform_material": ("", "platform material"),
-}
+from .indicators import case_indicators
+from .spec import BASE, CASE_PROPERTIES, Parameter, Sweep
 
 
 def combine_sweep(datasets, sweep: Sweep):
@@ -34,6 +28,10 @@ def combine_sweep(datasets, sweep: Sweep):
     coordinates along the same dimensions. No MultiIndex, so the result writes to netCDF.
     """
     datasets = [read_dataset(d) if isinstance(d, (str, Path)) else d for d in datasets]
+    if any(ds.attrs.get("store") == "indicators" for ds in datasets):
+        # a study that stores indicators only: the base case's histories are reduced alike
+        datasets = [ds if ds.attrs.get("store") == "indicators" else case_indicators(ds)
+                    for ds in datasets]
     if len(datasets) != len(sweep.cases):
         raise ValueError(f"sweep {sweep.name!r}: expected {len(sweep.cases)} datasets, got "
                          f"{len(datasets)}")

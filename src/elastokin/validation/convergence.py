@@ -169,15 +169,24 @@ def balance_summary(datasets, names=None) -> xr.Dataset:
     rows = []
     for k, item in enumerate(datasets):
         ds = read_dataset(item) if not isinstance(item, xr.Dataset) else item
-        er = ds["equation_residual"].values
-        rows.append({
-            "case": names[k] if names else ds.attrs.get("case", str(k)),
-            "relative_energy_residual": float(ds.attrs["relative_energy_residual"]),
-            "max_equation_residual": float(er[1:].max()) if er.size > 1 else NAN,
-            "first_step_equation_residual": float(er[0]),
-            "time_step": float(ds["time"].values[1] - ds["time"].values[0]),
-            "n_steps": int(ds.sizes["time"] - 1),
-        })
+        row = {"case": names[k] if names else ds.attrs.get("case", str(k)),
+               "relative_energy_residual": float(ds.attrs["relative_energy_residual"])}
+        if ds.attrs.get("store") == "indicators":   # a case that keeps its indicators only
+            row.update({
+                "max_equation_residual": float(ds.attrs["max_equation_residual_after_start"]),
+                "first_step_equation_residual": float(ds.attrs["first_step_equation_residual"]),
+                "time_step": float(ds.attrs["time_step_s"]),
+                "n_steps": int(ds.attrs["n_steps"]),
+            })
+        else:
+            er = ds["equation_residual"].values
+            row.update({
+                "max_equation_residual": float(er[1:].max()) if er.size > 1 else NAN,
+                "first_step_equation_residual": float(er[0]),
+                "time_step": float(ds["time"].values[1] - ds["time"].values[0]),
+                "n_steps": int(ds.sizes["time"] - 1),
+            })
+        rows.append(row)
     meta = {
         "relative_energy_residual": (
             "1", "relative energy residual max_t |ΔE − W| / largest energy term"),

@@ -1,0 +1,119 @@
+"""Many cases per process: the chunks of a study, the case cache, and cases that store their
+indicators only.
+
+Truths: the chunks partition the cases (each once, at most ``chunk_size`` a chunk, sizes equal
+to within one), a changed value changes one chunk; a case that keeps its indicators only gives
+the same indicator table as its full dataset; a failing case of a chunk loses no other case.
+"""
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+import yaml
+from test_workflow import ROOT, TINY
+
+from elastokin.errors import ConfigError, WorkspaceError
+from elastokin.io.netcdf import read_dataset
+from elastokin.pipeline import run_chunk
+from elastokin.study.indicators import indicator_table
+from elastokin.study.spec import BASE, build_study
+from elastokin.study.sweeps import combine_sweep
+from elastokin.validation.convergence import balance_summary
+
+OVERRIDES = yaml.safe_load(TINY.read_text())["overrides"]
+
+
+def _study(masses, radii=(0.02,), **execution):
+    return build_study({
+        "base_case": str(ROOT / "config" / "reference.yaml"), "overrides": OVERRIDES,
+        "execution": execution,
+        "sweeps": {"grid": {"product": {"platform.mass": list(masses),
+                                        "section.radius": list(radii)}}}})
+
+
+def test_chunks_partition_the_cases_in_balanced_chunks():
+    study = _study([26.28, 31.28, 36.28, 41.28, 46.28], [0.016, 0.02, 0.024], chunk_size=4)
+    chunks = study.chunks
+    cases = [c for chunk in chunks.values() for c in chunk]
+    assert sorted(cases) == sorted(study.cases) and len(cases) == len(set(cases))
+    sizes = [len(c) for c in chunks.values()]
+    assert max(sizes) <= 4 and max(sizes) - min(sizes) <= 1 and len(chunks) == 4   # 15 cases
+    assert study.chunk_of(BASE) in chunks
+
+
+def test_a_changed_value_changes_one_chunk():
+    before = _study([26.28, 31.28, 36.28, 41.28], chunk_size=2).chunks
+    after = _study([26.28, 31.28, 36.28, 42.0], chunk_size=2).chunks
+    changed = [k for k in before if before[k] != after[k]]
+    assert changed == ["cases.1"]
+
+
+@pytest.mark.parametrize("execution, message", [
+    ({"chunk_size": 0}, "execution.chunk_size: expected an integer >= 1, got 0"),
+    ({"chunk_size": 2.0}, "execution.chunk_size: expected an integer >= 1, got 2.0"),
+    ({"store": "some"}, "execution.store: expected 'full' or 'indicators', got 'some'"),
+    ({"chunks": 3}, "execution: unknown key 'chunks'"),
+])
+def test_bad_execution_settings_are_refused(execution, message):
+    with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        _study([26.28], **execution)
+
+
+@pytest.fixture(scope="module")
+def chunk(tmp_path_factory):
+    """Three cases of the tiny study computed as one chunk, full and indicators only."""
+    study = _study([26.28, 36.28, 46.28], store="indicators")
+    names = list(study.cases)
+    root = tmp_path_factory.mktemp("chunk")
+    settings = [study.case_settings(n) for n in names]
+    full = run_chunk(settings, [root / "full" / f"{n}.nc" for n in names], log=lambda _: None)
+    small = run_chunk(settings, [root / "small" / f"{n}.nc" for n in names],
+                      [study.stores_indicators_only(n) for n in names], log=lambda _: None)
+    return study, names, full, small
+
+
+def test_indicators_only_give_the_same_table_as_the_full_histories(chunk):
+    study, names, full, small = chunk
+    assert not study.stores_indicators_only(BASE)       # the base case keeps its histories
+    sweep = study.sweep("grid")
+    order = [names.index(c) for c in sweep.cases]
+    tables = [indicator_table(combine_sweep([paths[i] for i in order], sweep), "grid")
+              for paths in (full, small)]
+    a, b = (t.sort_values(["case", "quantity", "statistic", "limb"]).reset_index(drop=True)
+            for t in tables)
+    pd.testing.assert_frame_equal(a.drop(columns="value"), b.drop(columns="value"))
+    np.testing.assert_allclose(b["value"], a["value"], rtol=1e-12, atol=0)
+    reduced = read_dataset(small[names.index("platform_mass-26.28")])
+    assert reduced.attrs["store"] == "indicators" and "time" not in reduced.dims
+    for name, da in reduced.data_vars.items():
+        assert da.attrs.get("units") and da.attrs.get("long_name"), name
+
+
+def test_balances_read_the_same_from_indicators_only(chunk):
+    _, names, full, small = chunk
+    xr.testing.assert_allclose(balance_summary(full, names), balance_summary(small, names),
+                               rtol=1e-12)
+
+
+def test_the_cache_keeps_finished_cases_when_one_case_fails(tmp_path):
+    study = _study([26.28, 36.28])
+    settings = [study.case_settings(n) for n in study.cases]
+    bad = {**settings[0], "name": "refused", "mechanism": {**settings[0]["mechanism"],
+                                                          "max_length": 0.95}}
+    outputs = [tmp_path / "cases" / f"{s['name']}.nc" for s in (settings[0], bad, settings[1])]
+    lines = []
+    with pytest.raises(WorkspaceError):
+        run_chunk([settings[0], bad, settings[1]], outputs, cache=tmp_path / "cache",
+                  log=lines.append)
+    assert outputs[0].is_file() and outputs[2].is_file() and not outputs[1].exists()
+    assert any(line.startswith("elastokin: error: refused:") for line in lines)
+    # the workflow removes a failed job's outputs; the rerun takes both from the cache
+    computed = [outputs[0].read_bytes(), outputs[2].read_bytes()]
+    for path in outputs:
+        path.unlink(missing_ok=True)
+    lines.clear()
+    run_chunk([settings[0], settings[1]], [outputs[0], outputs[2]], cache=tmp_path / "cache",
+              log=lines.append)
+    assert all("from the cache" in line for line in lines) and len(lines) == 2
+    assert [outputs[0].read_bytes(), outputs[2].read_bytes()] == computed
