@@ -6,6 +6,8 @@ Run from the repository root::
     python benchmarks/run.py --study              # also the tiny and the full default study
                                                   # (3 clean runs each, --study-repeat N)
     python benchmarks/run.py --json bench.json    # where the table goes as JSON
+    python benchmarks/run.py --scale              # also the scaling studies: 10, 100, 1000
+                                                  # cases from clean, `snakemake -n` up to 10,000
 
 Every figure is the median of several repetitions, on one core (BLAS threads pinned to 1).
 """
@@ -31,6 +33,7 @@ import numpy as np
 import scipy
 
 import elastokin
+import elastokin.study.spec
 from elastokin.solve import case as solver
 from elastokin.solve.modal import natural_frequencies
 from elastokin.solve.newmark import MatrixStep, Rayleigh, integrate
@@ -188,6 +191,131 @@ def study_time(configfile: str | None, repeat: int = 1) -> dict:
     return {"median_s": float(np.median(runs)), "runs_s": runs}
 
 
+def process_rate(repeat: int = 3) -> dict:
+    """Whole-process cost of a case from the command line (`elastokin run`, new process): the
+    reference case over 1 s (5,000 steps) and 6 s (30,000 steps) of its circle; the marginal
+    rate is the extra steps over the extra time."""
+    out = {}
+    for duration in (1, 6):
+        runs = []
+        for _ in range(repeat):
+            with tempfile.TemporaryDirectory() as tmp:
+                start = time.perf_counter()
+                subprocess.run([sys.executable, "-m", "elastokin.cli", "run", str(REFERENCE),
+                                "-o", str(Path(tmp) / "case.nc"), "--set",
+                                f"trajectory.duration={duration}"], check=True,
+                               capture_output=True)
+                runs.append(time.perf_counter() - start)
+        out[f"process_{duration}s_path_s"] = float(np.median(runs))
+    out["process_marginal_steps_per_s"] = 25000 / (out["process_6s_path_s"]
+                                                   - out["process_1s_path_s"])
+    return out
+
+
+def chunk_fixed_cost(n_cases: int = 6) -> float:
+    """The fixed cost of a case inside a chunk: the time a case of 10 steps takes in a process
+    that has already computed one (imports and compiled kernels loaded), s, median."""
+    from elastokin.pipeline import run_chunk
+    from elastokin.study.spec import build_study
+
+    study = build_study({"base_case": str(REFERENCE),
+                         "overrides": {"trajectory.duration": 10 * 2e-4, "modal.n_instants": 2},
+                         "sweeps": {"m": {"parameters": {"platform.mass": [
+                             30.0 + k for k in range(n_cases)]}}}})
+    names = list(study.cases)
+    times = []
+    with tempfile.TemporaryDirectory() as tmp:
+        settings = [study.case_settings(n) for n in names]
+        run_chunk(settings[:1], [Path(tmp) / "warm.nc"], log=lambda _: None)
+        for k, name in enumerate(names):
+            start = time.perf_counter()
+            run_chunk([settings[k]], [Path(tmp) / f"{name}.nc"], log=lambda _: None)
+            times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def scaling_config(n_cases: int, store: str) -> dict:
+    """A product sweep of about ``n_cases`` cases (platform masses × link radii) on the
+    reference case, without figures."""
+    n_mass = round(float(np.sqrt(n_cases)))
+    n_radius = round(n_cases / n_mass)
+    masses = np.round(np.linspace(26.0, 46.0, n_mass), 6).tolist()
+    radii = np.round(np.linspace(0.015, 0.025, n_radius), 7).tolist()
+    return {"base_case": str(REFERENCE), "execution": {"store": store},
+            "sweeps": {"grid": {"product": {
+                "platform.mass": {"values": masses, "units": "kg", "long_name": "platform mass"},
+                "section.radius": {"values": radii, "units": "m", "long_name": "link radius"}}}}}
+
+
+def _snakemake(workdir: Path, study: Path, *extra: str) -> tuple[float, int]:
+    """Wall time (s) of one snakemake call in a new process, and the largest resident set of
+    any process it started (kB)."""
+    code = ("import resource, subprocess, sys, time; t = time.perf_counter(); "
+            "p = subprocess.run(sys.argv[1:], capture_output=True, text=True); "
+            "print(time.perf_counter() - t, "
+            "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, p.returncode); "
+            "sys.stderr.write(p.stderr[-3000:] if p.returncode else '')")
+    cmd = [sys.executable, "-c", code, shutil.which("snakemake") or "snakemake", "-s",
+           str(ROOT / "Snakefile"), "-d", str(workdir), "--config", f"study={study}",
+           "--quiet", *extra]
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
+    wall, rss, code = proc.stdout.split()
+    if int(code) != 0:
+        sys.exit(f"benchmark: snakemake {' '.join(extra)} on {study} failed:\n{proc.stderr}")
+    return float(wall), int(rss)
+
+
+def scaling_studies(sizes=(10, 100, 1000), dry_sizes=(10, 100, 1000, 10000)) -> dict:
+    """Studies of 10, 100 and 1,000 cases (a product sweep; the 1,000 store indicators only)
+    from a clean results/: wall time, time per case, largest process memory; and the time of
+    `snakemake -n` up to 10,000 cases."""
+    import yaml
+
+    out = {"runs": [], "dry_runs": []}
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in dry_sizes:
+            study = Path(tmp) / f"dry{n}.yaml"
+            study.write_text(yaml.safe_dump(scaling_config(n, "indicators")))
+            wall, _ = _snakemake(Path(tmp) / f"dry{n}", study, "-n")
+            n_cases = len(elastokin.study.spec.load_study(study).cases)
+            out["dry_runs"].append({"cases": n_cases, "snakemake_n_s": wall})
+        for n in sizes:
+            store = "indicators" if n >= 1000 else "full"
+            study = Path(tmp) / f"study{n}.yaml"
+            study.write_text(yaml.safe_dump(scaling_config(n, store)))
+            n_cases = len(elastokin.study.spec.load_study(study).cases)
+            wall, rss = _snakemake(Path(tmp) / f"run{n}", study, "--cores", "2")
+            out["runs"].append({"cases": n_cases, "store": store, "wall_s": wall,
+                                "s_per_case": wall / n_cases, "max_rss_mb": rss / 1024})
+            shutil.rmtree(Path(tmp) / f"run{n}", ignore_errors=True)
+    return out
+
+
+def scaling_figure(scale: dict, path: Path) -> Path:
+    """Time per case against the number of cases (log axes), as the benchmark measured it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    runs = scale["runs"]
+    ax.plot([r["cases"] for r in runs], [r["s_per_case"] for r in runs], "o-",
+            label="whole study, snakemake --cores 2, clean")
+    for r in runs:
+        ax.annotate(f"{r['wall_s']:.0f} s, {r['max_rss_mb']:.0f} MB", (r["cases"], r["s_per_case"]),
+                    textcoords="offset points", xytext=(5, 5), fontsize="small")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("number of cases (1)")
+    ax.set_ylabel("wall time per case (s)")
+    ax.set_title("Scaling of a study (reference case, 5,000 steps a case)")
+    ax.legend(loc="best", fontsize="small")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", default="benchmarks/results.json", help="output file")
@@ -195,7 +323,21 @@ def main(argv=None) -> int:
     parser.add_argument("--no-scaling", action="store_true", help="skip the mesh scaling")
     parser.add_argument("--study-repeat", type=int, default=3, metavar="N",
                         help="runs of each study (the median is reported; default 3)")
+    parser.add_argument("--scale", action="store_true",
+                        help="also the scaling studies (10, 100, 1,000 cases; ~10 min)")
+    parser.add_argument("--scale-only", action="store_true",
+                        help="only the process, chunk and scaling figures")
     args = parser.parse_args(argv)
+    if args.scale_only:
+        out = {"machine": machine(), **process_rate()}
+        out["chunk_fixed_cost_s"] = chunk_fixed_cost()
+        out["scale"] = scaling_studies()
+        scaling_figure(out["scale"], Path(args.json).with_name("scaling.png"))
+        _print_scale(out)
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(out, indent=2))
+        print(f"-> {args.json}, {Path(args.json).with_name('scaling.png')}")
+        return 0
 
     out = {"machine": machine()}
     out["newmark_steps_per_s_hermite5"] = newmark_rate()
@@ -213,6 +355,11 @@ def main(argv=None) -> int:
     else:
         out["opensees"] = benchmark_against_opensees()
     out.update(first_run_times())
+    out.update(process_rate())
+    out["chunk_fixed_cost_s"] = chunk_fixed_cost()
+    if args.scale:
+        out["scale"] = scaling_studies()
+        scaling_figure(out["scale"], Path(args.json).with_name("scaling.png"))
     if args.study:
         out["tiny_study"] = study_time("config/tiny.yaml", args.study_repeat)
         out["full_study"] = study_time(None, args.study_repeat)
@@ -244,13 +391,33 @@ def main(argv=None) -> int:
             rows.append((f"{key.replace('_', ' ')}, snakemake --cores 2, clean, median s",
                          out[key]["median_s"],
                          ("<= 60" if key == "full_study" else "") + f"  (runs: {runs})"))
+    rows.append(("whole process, reference case over 1 s of its path, s",
+                 out["process_1s_path_s"], ""))
+    rows.append(("whole process, marginal steps/s (1 s vs 6 s path)",
+                 out["process_marginal_steps_per_s"], ">= 30000"))
+    rows.append(("fixed cost of a case inside a chunk, s", out["chunk_fixed_cost_s"], "<= 0.15"))
     width = max(len(r[0]) for r in rows)
     for name, value, target in rows:
         print(f"{name:<{width}}  {value:>12.4g}  {target}")
+    if "scale" in out:
+        _print_scale(out)
     Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     Path(args.json).write_text(json.dumps(out, indent=2))
     print(f"-> {args.json}")
     return 0
+
+
+def _print_scale(out: dict) -> None:
+    if "process_marginal_steps_per_s" in out:
+        print(f"whole process: {out['process_1s_path_s']:.2f} s (1 s path), "
+              f"{out['process_6s_path_s']:.2f} s (6 s path): marginal "
+              f"{out['process_marginal_steps_per_s']:.0f} steps/s; fixed cost of a case in a "
+              f"chunk {out['chunk_fixed_cost_s']:.3f} s")
+    for r in out["scale"]["runs"]:
+        print(f"{r['cases']:6d} cases ({r['store']}): {r['wall_s']:7.1f} s, "
+              f"{r['s_per_case']:.3f} s a case, largest process {r['max_rss_mb']:.0f} MB")
+    for r in out["scale"]["dry_runs"]:
+        print(f"{r['cases']:6d} cases: snakemake -n {r['snakemake_n_s']:.1f} s")
 
 
 if __name__ == "__main__":

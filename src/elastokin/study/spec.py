@@ -382,7 +382,7 @@ def build_study(config: dict, config_dir: str | Path = ".") -> Study:
     return Study(base_settings=base_settings, cases=cases, sweeps=sweeps, figures=figures,
                  claim_options=claims, report=report, config=config,
                  base_case_file=str(base_file), execution=execution,
-                 chunks=_chunks(sweeps, execution["chunk_size"]))
+                 chunks=_chunks(sweeps, cases, execution["chunk_size"]))
 
 
 def _execution(spec) -> dict:
@@ -403,11 +403,13 @@ def _execution(spec) -> dict:
     return out
 
 
-def _chunks(sweeps: dict[str, Sweep], size: int) -> dict[str, tuple[str, ...]]:
+def _chunks(sweeps: dict[str, Sweep], cases, size: int) -> dict[str, tuple[str, ...]]:
     """The cases in chunks of at most ``size``: the cases in the order of the sweeps (each
-    once), cut into the fewest chunks of at most ``size``, of equal sizes to within one, named
-    ``cases.<k>``. A changed value changes one case in place, so it changes one chunk."""
-    ordered = list(dict.fromkeys(c for sweep in sweeps.values() for c in sweep.cases))
+    once; the base case last if no sweep has it), cut into the fewest chunks of at most
+    ``size``, of equal sizes to within one, named ``cases.<k>``. A changed value changes one
+    case in place, so it changes one chunk."""
+    ordered = list(dict.fromkeys([*(c for sweep in sweeps.values() for c in sweep.cases),
+                                  *cases]))
     n_chunks = -(-len(ordered) // size)
     base, extra = divmod(len(ordered), n_chunks)
     chunks: dict[str, tuple[str, ...]] = {}
