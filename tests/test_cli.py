@@ -16,6 +16,7 @@ SHORT = ["--set", "trajectory.duration=0.02", "--set", "integration.time_step=1e
 
 def test_run_writes_a_traceable_dataset(tmp_path, capsys):
     out = tmp_path / "sub" / "case.nc"
+    out.parent.mkdir()          # a missing folder is refused (tests/test_hostile_input.py)
     assert main(["run", str(REFERENCE), "-o", str(out), *SHORT,
                  "--set", "section.radius=0.002"]) == 0
     assert "reference: 20 steps" in capsys.readouterr().out

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from elastokin.model.config import read_settings
+from elastokin.model.settings import read_settings
 from elastokin.solve.convergence import mesh_study, observed_order, time_step_study
 
 SETTINGS = read_settings(Path(__file__).parents[1] / "config" / "reference.yaml")

@@ -13,6 +13,7 @@ import pytest
 import xarray as xr
 
 import elastokin
+import elastokin.model.settings
 from elastokin.io.netcdf import read_dataset, write_dataset
 from elastokin.solve import case as solver
 from elastokin.solve.dataset import to_dataset
@@ -164,7 +165,7 @@ def test_netcdf_round_trip_is_identical(short_case, tmp_path):
         assert "long_name" in var.attrs, name
         if var.dtype.kind == "f":
             assert "units" in var.attrs, name
-    assert elastokin.build_case(elastokin.model.config.load_yaml(ds.attrs["configuration"])).name \
+    assert elastokin.build_case(elastokin.model.settings.load_yaml(ds.attrs["configuration"])).name \
         == case.name
 
 

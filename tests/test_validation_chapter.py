@@ -15,7 +15,7 @@ import pytest
 import xarray as xr
 
 from elastokin.io.netcdf import read_dataset, write_dataset
-from elastokin.model.config import read_settings
+from elastokin.model.settings import read_settings
 from elastokin.validation import convergence as cv
 from elastokin.validation import crosscheck as cc
 from elastokin.validation import opensees_model as vm

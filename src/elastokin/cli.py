@@ -61,20 +61,27 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _run(args) -> None:
-    from .io.netcdf import write_dataset
-    from .model.config import load_case
-    from .solve.case import ModelValidityWarning, simulate
-    from .solve.dataset import to_dataset
-
-    case = load_case(args.config, args.overrides)
-    n_steps = case.integration.n_steps(case.trajectory.duration)
-    start = clock.perf_counter()
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", ModelValidityWarning)
-        result = simulate(case, progress=_Progress(n_steps))
+def _warn(caught) -> None:
     for w in caught:
         print(f"elastokin: warning: {w.message}", file=sys.stderr)
+
+
+def _run(args) -> None:
+    from .io.atomic import check_output_path
+    from .io.netcdf import write_dataset
+    from .model.config import load_case
+    from .solve.case import simulate
+    from .solve.dataset import to_dataset
+
+    # the output path first: a run is never lost to an unwritable path after the work
+    check_output_path(args.output, protect=[args.config])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        case = load_case(args.config, args.overrides)
+        n_steps = case.integration.n_steps(case.trajectory.duration)
+        start = clock.perf_counter()
+        result = simulate(case, progress=_Progress(n_steps))
+    _warn(caught)
     path = write_dataset(to_dataset(case, result), args.output)
     peak = result.equivalent_stress.max()
     print(f"{case.name}: {n_steps} steps, {result.n_dof} DOF, "
@@ -87,10 +94,15 @@ def _modes(args) -> None:
     from .model.config import load_case
     from .solve.case import build_assembler, frequencies_at, limb_kinematics, nominal_motion
 
-    case = load_case(args.config, args.overrides)
+    if args.n_modes is not None and args.n_modes < 1:
+        raise ElastokinError(f"--n-modes: expected a number of modes >= 1, got {args.n_modes}")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        case = load_case(args.config, args.overrides)
+    _warn(caught)
     n_modes = args.n_modes or case.modal.n_modes
     times = np.asarray(args.time, float)
-    bad = times[(times < 0) | (times > case.trajectory.duration)]
+    bad = times[~np.isfinite(times) | (times < 0) | (times > case.trajectory.duration)]
     if bad.size:
         raise ElastokinError(f"--time: expected instants in [0, {case.trajectory.duration:g}] s, "
                              f"got {bad[0]:g}")

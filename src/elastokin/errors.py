@@ -20,3 +20,11 @@ class WorkspaceError(ElastokinError, ValueError):
 
 class SingularConfigurationError(ElastokinError, ArithmeticError):
     """A singular or non-positive-definite system matrix (a mechanism that is not held)."""
+
+
+class OutputPathError(ElastokinError, OSError):
+    """An output path that cannot be written: checked before any work is done."""
+
+
+class ConfigWarning(UserWarning):
+    """A configuration that is valid but unusual (e.g. a material whose G, E and ν disagree)."""

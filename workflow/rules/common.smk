@@ -6,7 +6,7 @@ from pathlib import Path
 
 import elastokin
 from elastokin import provenance
-from elastokin.model.config import read_settings
+from elastokin.model.settings import read_settings
 from snakemake.utils import validate
 from elastokin.present.validation_figures import VALIDATION_FIGURES
 from elastokin.study import spec as ek

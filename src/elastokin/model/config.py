@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import copy
 import math
-import re
+import warnings
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
@@ -22,9 +22,10 @@ import jsonschema
 import numpy as np
 import yaml
 
-from ..errors import ConfigError
+from ..errors import ConfigError, ConfigWarning
 from .materials import Material, Section, builtin_materials
 from .mechanism import Limb, Mechanism, Platform
+from .settings import _key, _short, apply_overrides, read_settings
 
 ElementKind = Literal["hermite5", "hermite3"]
 InitialState = Literal["static", "rest"]
@@ -93,22 +94,6 @@ class Case:
         return yaml.safe_dump(self.settings, sort_keys=False)
 
 
-class _Loader(yaml.SafeLoader):
-    """YAML loader that reads ``1e-4`` and ``72.0e9`` as numbers (YAML 1.2), not strings."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"""),
-    list("-+0123456789"),
-)
-
-
-def load_yaml(text: str):
-    """Parse YAML text with numbers in exponent notation read as floats."""
-    return yaml.load(text, Loader=_Loader)
-
-
 @cache
 def case_schema() -> dict:
     """The JSON schema of a case configuration."""
@@ -116,15 +101,12 @@ def case_schema() -> dict:
     return yaml.safe_load(text)
 
 
-def _key(path) -> str:
-    return ".".join(str(p) for p in path) or "<top level>"
-
-
 def _describe(error: jsonschema.ValidationError) -> str:
     """One line: the key, the value given and what was expected."""
     key, value, rule, expected = (
         _key(error.absolute_path), error.instance, error.validator, error.validator_value
     )
+    shown = _short(value)
     if rule == "additionalProperties":
         extra = sorted(set(value) - set(error.schema.get("properties", {})))
         known = ", ".join(sorted(error.schema.get("properties", {})))
@@ -133,95 +115,71 @@ def _describe(error: jsonschema.ValidationError) -> str:
         missing = [k for k in expected if k not in value]
         return f"{key}: missing key {missing[0]!r}"
     if rule == "enum":
-        return f"{key}: expected one of {', '.join(map(repr, expected))}, got {value!r}"
+        return f"{key}: expected one of {', '.join(map(repr, expected))}, got {shown}"
     if rule == "type":
-        return f"{key}: expected {expected}, got {value!r}"
+        return f"{key}: expected {expected}, got {shown}"
     if rule in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"):
         relation = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=",
                     "exclusiveMaximum": "<"}[rule]
-        return f"{key}: expected a number {relation} {expected}, got {value!r}"
+        return f"{key}: expected a number {relation} {expected}, got {shown}"
     if rule in ("minItems", "maxItems"):
         return f"{key}: expected a list of {'at least' if rule == 'minItems' else 'at most'} "\
-               f"{expected} items, got {value!r}"
+               f"{expected} items, got {shown}"
     if rule == "oneOf" and key.endswith("frequencies"):
-        return f"{key}: expected 'auto' or a list of two positive frequencies in Hz, got {value!r}"
+        return f"{key}: expected 'auto' or a list of two positive frequencies in Hz, got {shown}"
     if rule == "pattern":
-        return f"{key}: expected a name of letters, digits, '_', '.', '-', got {value!r}"
-    return f"{key}: {error.message}"
+        return f"{key}: expected a name of letters, digits, '_', '.', '-', got {shown}"
+    if rule == "uniqueItems":
+        return f"{key}: expected distinct items, got {shown}"
+    return f"{key}: {_short(error.message, 200)}"
+
+
+def _is_integer(_checker, value) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(_checker, value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+_Validator = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine_many(
+        {"integer": _is_integer, "number": _is_number}))
+"""The schema's validator with exact types: 2.0 is not an integer, True is not a number."""
+
+_KINDS = {type(None): "nothing (an empty document)", list: "a list", str: "a string",
+          int: "a number", float: "a number", bool: "a boolean"}
+
+
+def check_values(node, path=()) -> None:
+    """Refuse what no schema rule catches, anywhere in a configuration: NaN and ±inf (every
+    number must be finite), control characters in strings and keys."""
+    if isinstance(node, float) and not math.isfinite(node):
+        raise ConfigError(f"{_key(path)}: expected a finite number, got {node!r}")
+    if isinstance(node, str) and any(ord(c) < 32 or ord(c) == 127 for c in node):
+        raise ConfigError(f"{_key(path)}: expected a name without control characters, got "
+                          f"{_short(node)}")
+    if isinstance(node, dict):
+        for key, value in node.items():
+            check_values(key, (*path, key))
+            check_values(value, (*path, key))
+    elif isinstance(node, list):
+        for k, value in enumerate(node):
+            check_values(value, (*path, k))
 
 
 def validate_settings(settings: Any) -> None:
     """Check ``settings`` against the case schema; raise ConfigError on the first violation."""
     if not isinstance(settings, dict):
-        raise ConfigError(f"configuration: expected a mapping of keys, got {settings!r}")
-    validator = jsonschema.Draft202012Validator(case_schema())
+        kind = _KINDS.get(type(settings), type(settings).__name__)
+        raise ConfigError(f"configuration: expected a mapping of keys, got {kind}")
+    check_values(settings)
+    validator = _Validator(case_schema())
     errors = sorted(validator.iter_errors(settings), key=lambda e: (list(map(str, e.path)),
                                                                     e.validator))
     if errors:
         raise ConfigError(_describe(errors[0]))
-
-
-def parse_override(text: str) -> tuple[list[str], Any]:
-    """Split ``"dotted.key=value"``; the value is read as YAML (``0.002``, ``[1, 2]``, ``auto``)."""
-    key, sep, value = text.partition("=")
-    if not sep or not key.strip():
-        raise ConfigError(f"--set: expected dotted.key=value, got {text!r}")
-    try:
-        parsed = load_yaml(value)
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"--set {key}: value {value!r} is not valid YAML ({exc.problem})") from None
-    return key.strip().split("."), parsed
-
-
-def apply_overrides(settings: dict, overrides: list[str] | tuple[str, ...]) -> dict:
-    """A copy of ``settings`` with each ``dotted.key=value`` override applied.
-
-    List items are addressed by their index, e.g. ``mechanism.limbs.0.base_point=[0, -0.5, 0]``.
-    """
-    result = copy.deepcopy(settings)
-    for text in overrides:
-        path, value = parse_override(text)
-        node = result
-        for depth, part in enumerate(path[:-1]):
-            node = _child(node, part, path[: depth + 1], create=True)
-        last = path[-1]
-        if isinstance(node, list):
-            node[_index(node, last, path)] = value
-        elif isinstance(node, dict):
-            node[last] = value
-        else:
-            raise ConfigError(f"--set {'.'.join(path)}: {'.'.join(path[:-1])} is not a mapping")
-    return result
-
-
-def _index(node: list, part: str, path: list[str]) -> int:
-    if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
-        raise ConfigError(f"--set {'.'.join(path)}: expected a list index in "
-                          f"0..{len(node) - 1}, got {part!r}")
-    return int(part)
-
-
-def _child(node, part: str, path: list[str], create: bool):
-    if isinstance(node, list):
-        return node[_index(node, part, path)]
-    if isinstance(node, dict):
-        if part not in node and create:
-            node[part] = {}
-        return node[part]
-    raise ConfigError(f"--set {'.'.join(path)}: {'.'.join(path[:-1])} is not a mapping")
-
-
-def read_settings(path: str | Path) -> dict:
-    """Read a YAML configuration file into plain data (no validation)."""
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"configuration file {str(path)!r} does not exist")
-    try:
-        return load_yaml(path.read_text())
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark else ""
-        raise ConfigError(f"configuration file {str(path)!r} is not valid YAML{where}") from None
 
 
 def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Case:
@@ -244,6 +202,77 @@ def _material(settings: dict, role: str) -> Material:
         choices = ", ".join(sorted({*known, *custom}))
         raise ConfigError(f"materials.{role}: unknown material {name!r}; expected one of: {choices}")
     return known[name]
+
+
+SLENDERNESS = 10.0
+"""A link is a beam (Euler–Bernoulli) when its length is at least this many radii."""
+SHEAR_MODULUS_TOLERANCE = 0.05
+"""A material whose G differs from E / 2(1 + ν) by more than this fraction gets a warning."""
+DEFAULT_LIMITS = {"max_memory_gib": 6.0, "max_hours": 6.0}
+"""What one case may use before it is refused (``limits`` in the configuration overrides)."""
+
+
+def _check_plausible(settings: dict, mechanism: Mechanism) -> None:
+    """Refuse what cannot be meant, warn on what is unusual (after the schema's checks)."""
+    mech = settings["mechanism"]
+    radius, link = settings["section"]["radius"], mech["link_length"]
+    exposed = mech["max_length"] - mech["cylinder_length"]
+    if link < exposed:
+        raise ConfigError(f"mechanism.link_length: expected at least max_length − "
+                          f"cylinder_length = {exposed:.4g} m (the link must not leave the "
+                          f"cylinder at full stroke), got {link!r}")
+    if radius > link / SLENDERNESS:
+        raise ConfigError(f"section.radius: expected at most a tenth of mechanism.link_length = "
+                          f"{link / SLENDERNESS:.4g} m (a slender link, in metres), got "
+                          f"{radius!r}")
+    for role, material in (("links", mechanism.link_material),
+                           ("platform", mechanism.platform.material)):
+        E, G, nu = material.youngs_modulus, material.shear_modulus, material.poisson_ratio
+        isotropic = E / (2 * (1 + nu))
+        if abs(G / isotropic - 1) > SHEAR_MODULUS_TOLERANCE:
+            warnings.warn(ConfigWarning(
+                f"materials.{role}: {material.name!r} has G = {G / 1e9:.4g} GPa, but E / 2(1 + ν)"
+                f" = {isotropic / 1e9:.4g} GPa ({G / isotropic - 1:+.0%}); G is used as given "
+                "(torsion frequencies depend on it)"), stacklevel=3)
+
+
+def estimate_resources(settings: dict, n_steps: int) -> tuple[float, float]:
+    """(bytes, seconds) that a case is expected to need: its histories (steps × DOF), the
+    scale vectors and the stress stations, and a time per step measured on the reference case
+    (20 µs a step for 171 DOF, growing with the DOF)."""
+    disc = settings["discretization"]
+    per_node = 9 if disc["element"] == "hermite5" else 6
+    n_l = len(settings["mechanism"]["limbs"])
+    n_link = (disc["elements_per_link"] + 1) * per_node
+    n_dof = 6 + n_l * (n_link - per_node)
+    n_st = disc["elements_per_link"] * disc["stations_per_element"] + 1
+    n_t = n_steps + 1
+    memory = 8.0 * n_t * (3 * n_dof + n_l * (2 * n_link + 10 * n_st + 60))
+    seconds = n_t * 25e-6 * max(n_dof / 171, 1.0)
+    return memory, seconds
+
+
+def _format_bytes(n: float) -> str:
+    for unit, size in (("TiB", 1 << 40), ("GiB", 1 << 30), ("MiB", 1 << 20)):
+        if n >= size:
+            return f"{n / size:.3g} {unit}"
+    return f"{n / 1024:.3g} kiB"
+
+
+def _check_resources(settings: dict, n_steps: int) -> None:
+    limits = {**DEFAULT_LIMITS, **(settings.get("limits") or {})}
+    memory, seconds = estimate_resources(settings, n_steps)
+    what = (f"{n_steps} steps × {settings['discretization']['elements_per_link']} elements a "
+            "link")
+    if memory > limits["max_memory_gib"] * (1 << 30):
+        raise ConfigError(f"limits.max_memory_gib: the case needs an estimated "
+                          f"{_format_bytes(memory)} of memory ({what}); expected at most "
+                          f"{limits['max_memory_gib']:g} GiB (raise the limit with --set "
+                          "limits.max_memory_gib=...)")
+    if seconds > limits["max_hours"] * 3600:
+        raise ConfigError(f"limits.max_hours: the case needs an estimated {seconds / 3600:.3g} h "
+                          f"({what}); expected at most {limits['max_hours']:g} h (raise the limit "
+                          "with --set limits.max_hours=...)")
 
 
 def build_case(settings: dict) -> Case:
@@ -342,6 +371,9 @@ def build_case(settings: dict) -> Case:
     if freqs != "auto" and not freqs[0] < freqs[1]:
         raise ConfigError(f"damping.frequencies: expected two increasing frequencies in Hz, got "
                           f"{freqs!r}")
+
+    _check_plausible(settings, mechanism)
+    _check_resources(settings, n_steps)
 
     return Case(
         name=settings["name"],

@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..model.config import apply_overrides, build_case
+from ..model.config import build_case
+from ..model.settings import apply_overrides
 from .case import build_assembler, frequencies_at, limb_kinematics, nominal_motion, simulate
 
 

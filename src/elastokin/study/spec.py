@@ -29,7 +29,8 @@ from pathlib import Path
 from typing import Any, Literal
 
 from ..errors import ConfigError
-from ..model.config import apply_overrides, build_case, read_settings
+from ..model.config import build_case
+from ..model.settings import apply_overrides, read_settings
 from .figures import NAME, Figure, figure_spec
 
 BASE = "base"
@@ -201,7 +202,7 @@ def _digest(data) -> str:
 
 
 def _override(key: str, value) -> str:
-    """``key=value`` as :func:`~elastokin.model.config.apply_overrides` reads it: strings verbatim (read
+    """``key=value`` as :func:`~elastokin.model.settings.apply_overrides` reads it: strings verbatim (read
     as YAML 1.2 like ``--set``, so ``1e-4`` is a number), anything else as JSON."""
     return f"{key}={value if isinstance(value, str) else json.dumps(value)}"
 

@@ -28,7 +28,8 @@ from typing import Literal
 import numpy as np
 import xarray as xr
 
-from elastokin.model.config import apply_overrides, build_case
+from elastokin.model.config import build_case
+from elastokin.model.settings import apply_overrides
 
 from . import opensees_model as vm
 

@@ -24,6 +24,13 @@ required: [name, mechanism, section, materials, platform, gravity, trajectory, d
            integration, damping, modal, stress]
 properties:
   name: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
+  limits:
+    type: object
+    additionalProperties: false
+    description: what one case may use before it is refused (estimated before any work)
+    properties:
+      max_memory_gib: {$ref: "#/$defs/positive", description: "GiB, default 6"}
+      max_hours: {$ref: "#/$defs/positive", description: "hours, default 6"}
   mechanism:
     type: object
     additionalProperties: false
@@ -38,7 +45,7 @@ properties:
           additionalProperties: false
           required: [name, base_joint, base_point, platform_point]
           properties:
-            name: {type: string}
+            name: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
             base_joint: {enum: [revolute, universal]}
             revolute_axis: {$ref: "#/$defs/vector3"}
             base_point: {$ref: "#/$defs/vector3"}

@@ -19,7 +19,7 @@ from pathlib import Path
 from ...io.atomic import atomic_write
 from ...io.netcdf import read_dataset
 from ...io.tables import read_table
-from ...model.config import load_yaml
+from ...model.settings import load_yaml
 from ...provenance import source_digest, versions
 from ...quantities import format_quantity
 from .tables import (
