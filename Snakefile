@@ -3,15 +3,12 @@
 # it. The rules live in workflow/rules/, their scripts (thin adapters) in workflow/scripts/.
 from pathlib import Path
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 min_version("9.0")
 
 
 configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
-
-
-validate(config, "workflow/schemas/config.schema.yaml")
 
 
 report: "workflow/report/workflow.rst"

@@ -1,6 +1,6 @@
 # The parametric study of the 4-UPS-RPS robot (the paper's sweeps; the sweep values are those of
 # docs/reference-geometry.md §7). `snakemake --cores 2` runs it; config/README.md explains every key, and
-# workflow/schemas/config.schema.yaml validates this file before any job runs.
+# src/elastokin/study/data/study.schema.yaml validates this file before any job runs.
 #
 # A case is the base case with some of its keys changed. Each case is named from what it changes
 # (platform.mass=26.28 -> platform_mass-26.28, a case equal to the base case -> base) and computed

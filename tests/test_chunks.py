@@ -50,9 +50,9 @@ def test_a_changed_value_changes_one_chunk():
 
 
 @pytest.mark.parametrize("execution, message", [
-    ({"chunk_size": 0}, "execution.chunk_size: expected an integer >= 1, got 0"),
-    ({"chunk_size": 2.0}, "execution.chunk_size: expected an integer >= 1, got 2.0"),
-    ({"store": "some"}, "execution.store: expected 'full' or 'indicators', got 'some'"),
+    ({"chunk_size": 0}, "execution.chunk_size: expected a number >= 1, got 0"),
+    ({"chunk_size": 2.0}, "execution.chunk_size: expected integer, got 2.0"),
+    ({"store": "some"}, "execution.store: expected one of 'full', 'indicators', got 'some'"),
     ({"chunks": 3}, "execution: unknown key 'chunks'"),
 ])
 def test_bad_execution_settings_are_refused(execution, message):

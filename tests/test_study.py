@@ -143,7 +143,7 @@ def test_bad_study_configuration_is_refused_with_its_key(sweeps, message):
 
 
 def test_schema_defaults_are_the_package_defaults():
-    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    schema = yaml.safe_load((ROOT / "src" / "elastokin" / "study" / "data" / "study.schema.yaml").read_text())
     claims = schema["properties"]["claims"]["properties"]
     assert {k: v["default"] for k, v in claims.items()} == DEFAULT_CLAIM_OPTIONS
 

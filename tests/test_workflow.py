@@ -153,7 +153,7 @@ def test_second_call_has_nothing_to_do(tiny):
     assert "Nothing to be done" in again.stdout + again.stderr
 
 
-def test_a_failing_case_stops_only_its_dependants(tmp_path):
+def test_a_case_outside_the_workspace_stops_the_workflow_before_any_job(tmp_path):
     config = {"base_case": str(ROOT / "config" / "reference.yaml"),
               "overrides": yaml.safe_load(TINY.read_text())["overrides"],
               # limbs reach 0.95 m and more along the path: outside the stroke, refused
@@ -162,18 +162,11 @@ def test_a_failing_case_stops_only_its_dependants(tmp_path):
     path.write_text(yaml.safe_dump(config))
     proc = snakemake(tmp_path, path, "results/sweeps/stroke.nc", check=False)
     assert proc.returncode != 0
-    bad = "mechanism_max_length-0.95"
-    # both cases are one chunk: its log names the refused case and its reason
-    log = (tmp_path / "results" / "logs" / "cases" / "cases.0.log").read_text()
-    assert f"elastokin: error: {bad}:" in log and "0.95" in log
-    assert not (tmp_path / "results" / "cases" / f"{bad}.nc").exists()
-    assert not (tmp_path / "results" / "sweeps" / "stroke.nc").exists()
-    # the case that succeeded is not lost: it waits in the case cache ...
-    assert len(list((tmp_path / "results" / ".cache" / "cases").glob("base.*.nc"))) == 1
-    # ... and once the bad value is dropped, a rerun takes it from there instead of computing it
-    config["sweeps"]["stroke"]["parameters"]["mechanism.max_length"] = [1.451]
-    path.write_text(yaml.safe_dump(config))
-    snakemake(tmp_path, path, "results/sweeps/stroke.nc")
-    assert "base: from the cache" in (tmp_path / "results" / "logs" / "cases" /
-                                      "cases.0.log").read_text()
-    assert (tmp_path / "results" / "sweeps" / "stroke.nc").is_file()
+    errors = [line for line in (proc.stdout + proc.stderr).splitlines()
+              if line.startswith("elastokin: error:")]
+    assert len(errors) == 1, proc.stderr[-2000:]
+    assert errors[0].startswith("elastokin: error: sweeps.stroke: case "
+                                "'mechanism_max_length-0.95': limb ")
+    assert "outside the stroke" in errors[0]
+    assert not (tmp_path / "results").exists()          # nothing ran
+    # (a case that fails inside its job loses no other case: tests/test_chunks.py)

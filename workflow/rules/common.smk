@@ -2,12 +2,14 @@
 # input functions of every rule. All the logic (case names, sweeps, indicators, claims) is in
 # the package elastokin (elastokin.study); this file only asks it.
 import compileall
+import sys
 from pathlib import Path
 
 import elastokin
 from elastokin import provenance
+from elastokin.errors import ElastokinError
 from elastokin.model.settings import read_settings
-from snakemake.utils import validate
+from elastokin.present.captions import rst_text
 from elastokin.present.validation_figures import VALIDATION_FIGURES
 from elastokin.study import spec as ek
 
@@ -34,9 +36,7 @@ def study_configuration():
     """
     if config.get("study"):
         path = Path(config["study"]).resolve()
-        settings = read_settings(path)
-        validate(settings, "../schemas/config.schema.yaml")
-        return settings, path.parent
+        return read_settings(path), path.parent
     return {k: v for k, v in config.items() if k != "study"}, study_config_dir()
 
 
@@ -45,7 +45,13 @@ def study_configuration():
 # would compile the package's source again (~0.25 s a job). A read-only install stays as it is.
 compileall.compile_dir(Path(elastokin.__file__).parent, quiet=2)
 
-STUDY = ek.build_study(*study_configuration())
+# The study, validated against the package's schema (elastokin/study/data/study.schema.yaml)
+# with every case built and its motion checked against the workspace: a bad value stops the
+# workflow here, with one line, before any job runs.
+try:
+    STUDY = ek.build_study(*study_configuration())
+except ElastokinError as exc:
+    sys.exit(f"elastokin: error: {exc}")
 # the source digest of each stage: a change to the code of a stage reruns what it made
 SOURCE = {part: provenance.source_digest(part) for part in provenance.STAGES}
 
@@ -63,12 +69,6 @@ def case_path(name):
 def sweep_cases(wildcards):
     """The case datasets of a sweep, in the order of its grid."""
     return [case_path(name) for name in STUDY.sweep(wildcards.sweep).cases]
-
-
-def rst_text(text):
-    """Plain text for a reStructuredText caption of Snakemake's report (|…| would be a
-    substitution)."""
-    return text.replace("|", "\\|")
 
 
 def figure_paths(names, ext):

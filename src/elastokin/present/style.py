@@ -63,5 +63,10 @@ def save(fig, png, svg, dpi: int) -> list[Path]:
     paths = [atomic_write(png, lambda tmp: image.save(tmp, format="png", dpi=(dpi, dpi)))]
     if svg is not None:
         fig.set_layout_engine("none")
-        paths.append(atomic_write(svg, lambda tmp: fig.savefig(tmp, metadata={"Date": None})))
+        import matplotlib
+
+        # a fixed salt: the SVG's clip-path and marker ids, random otherwise, are then the same
+        # from one run to the next, so the same figure is the same file
+        with matplotlib.rc_context({"svg.hashsalt": "elastokin"}):
+            paths.append(atomic_write(svg, lambda tmp: fig.savefig(tmp, metadata={"Date": None})))
     return paths

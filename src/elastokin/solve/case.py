@@ -18,9 +18,10 @@ from ..fe.arrow import solve
 from ..fe.assembly import link_model, structure_history
 from ..fe.elements import BeamProperties
 from ..fe.system import SystemAssembler
-from ..model import kinematics, trajectory
+from ..model import kinematics
 from ..model.config import Case
 from ..model.materials import Material, Section
+from ..model.motion import limb_kinematics, nominal_motion
 from ..model.spatial import cross
 from .compiled import energy_balance_trajectory, integrate_trajectory
 from .modal import natural_frequencies
@@ -66,33 +67,6 @@ def beam_properties(material: Material, section: Section) -> BeamProperties:
         J=section.polar_moment,
         Ip=section.polar_moment,
     )
-
-
-def nominal_motion(case: Case, time: np.ndarray) -> trajectory.PoseHistory:
-    """The platform's nominal poses at ``time`` (s) from the case's trajectory."""
-    spec, p = case.trajectory, case.trajectory.parameters
-    if spec.kind == "circle":
-        return trajectory.circle(time, p["center"], p["radius"], p["angular_rate"],
-                                 p["orientation"], p.get("phase", 0.0))
-    if spec.kind == "constant":
-        return trajectory.constant_pose(time, p["position"], p["orientation"])
-    if spec.kind == "quintic":
-        return trajectory.quintic(time, p.get("move_duration", spec.duration), p["start_position"],
-                                  p["end_position"], p["start_orientation"], p["end_orientation"])
-    raise ConfigError(f"trajectory.kind: expected circle, constant or quintic, got {spec.kind!r}")
-
-
-def limb_kinematics(case: Case, poses):
-    """Inverse kinematics and its workspace report (condition number history); refused outside
-    the workspace (stroke, RPS plane, singularity)."""
-    mech = case.mechanism
-    kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
-    report = kinematics.check_workspace(
-        kin, min_length=mech.min_length, max_length=mech.max_length,
-        rps_limbs=mech.revolute_limbs, plane_tolerance=mech.plane_tolerance,
-        max_condition_number=mech.max_condition_number, limb_names=mech.limb_names,
-        characteristic_length=mech.wrench_length_scale)
-    return kin, report
 
 
 def build_assembler(case: Case, poses, kin) -> SystemAssembler:

@@ -20,17 +20,25 @@ Downstream, :mod:`elastokin.study.sweeps` concatenates the case datasets of a sw
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import itertools
 import json
 import re
+import warnings
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-from ..errors import ConfigError
+import yaml
+
+from ..errors import ConfigError, ConfigWarning, WorkspaceError
 from ..model.config import build_case
+from ..model.motion import check_motion
+from ..model.schema import validate_against
 from ..model.settings import apply_overrides, read_settings
+from .execution import DEFAULT_EXECUTION, chunks_of, execution_settings
 from .figures import NAME, Figure, figure_spec
 
 BASE = "base"
@@ -52,13 +60,6 @@ CASE_PROPERTIES = {
     "platform_material": ("", "platform material"),
 }
 """Per-case attributes kept as coordinates along a sweep's dimensions: (units, long name)."""
-
-DEFAULT_EXECUTION = {"chunk_size": 16, "store": "full"}
-"""How the cases run: ``chunk_size`` cases a job, ``store`` ``full`` histories or
-``indicators`` only (the schema's defaults)."""
-
-
-
 
 @dataclass(frozen=True)
 class Parameter:
@@ -281,7 +282,44 @@ def _parameters(sweep_name: str, spec: dict, mode: str) -> tuple[Parameter, ...]
 
 
 
+@functools.cache
+def study_schema() -> dict:
+    """The JSON schema of a study configuration (``study/data/study.schema.yaml``)."""
+    text = resources.files("elastokin.study").joinpath("data/study.schema.yaml").read_text()
+    return yaml.safe_load(text)
+
+
 def build_study(config: dict, config_dir: str | Path = ".") -> Study:
+    """Validate a study configuration (plain data) and build the :class:`Study`.
+
+    Every case is built (the case schema and the plausibility checks) and its motion checked
+    against the workspace on a coarse grid before anything runs; a warning that several cases
+    share (the same material, say) is given once.
+
+    Parameters
+    ----------
+    config
+        The study configuration: ``base_case`` (a case file, relative to ``config_dir``),
+        ``overrides`` (``{dotted key: value}``), ``sweeps``, optional ``execution``, ``claims``
+        and ``report``.
+    config_dir
+        The directory that relative paths in ``config`` are resolved from.
+
+    Raises
+    ------
+    ConfigError
+        A bad key or value, with one line naming it; also when a case of a sweep is not a valid
+        case or leaves the workspace.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        study = _build_study(config, config_dir)
+    for message in dict.fromkeys(str(w.message) for w in caught):
+        warnings.warn(message, ConfigWarning, stacklevel=2)
+    return study
+
+
+def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
     """Validate a study configuration (plain data) and build the :class:`Study`.
 
     Parameters
@@ -297,8 +335,7 @@ def build_study(config: dict, config_dir: str | Path = ".") -> Study:
     ConfigError
         A bad key or value, with one line naming it; also when a case of a sweep is not a valid case.
     """
-    if not isinstance(config, dict):
-        raise ConfigError(f"study configuration: expected a mapping of keys, got {config!r}")
+    validate_against(config, study_schema(), "study configuration")
     config = copy.deepcopy(config)
     known = {"base_case", "overrides", "sweeps", "claims", "report", "execution"}
     unknown = sorted(set(config) - known)
@@ -317,7 +354,11 @@ def build_study(config: dict, config_dir: str | Path = ".") -> Study:
     base_settings = apply_overrides(read_settings(base_file),
                                     [_override(k, v) for k, v in overrides.items()])
     base_settings["name"] = BASE
-    build_case(base_settings)  # the base case itself must be valid
+    motions: set[str] = set()
+    try:   # the base case itself must be valid, and stay in the workspace
+        _preflight(build_case(base_settings), motions)
+    except WorkspaceError as exc:
+        raise ConfigError(f"base case: {exc}") from None
 
     cases: dict[str, tuple[str, ...]] = {BASE: ()}
     sweeps: dict[str, Sweep] = {}
@@ -358,8 +399,8 @@ def build_study(config: dict, config_dir: str | Path = ".") -> Study:
             if name not in cases:
                 settings["name"] = name
                 try:
-                    build_case(settings)
-                except ConfigError as exc:
+                    _preflight(build_case(settings), motions)
+                except (ConfigError, WorkspaceError) as exc:
                     raise ConfigError(f"sweeps.{sweep_name}: case {name!r}: {exc}") from None
                 cases[name] = change_list
             names.append(name)
@@ -379,47 +420,22 @@ def build_study(config: dict, config_dir: str | Path = ".") -> Study:
                           f"{', '.join(DEFAULT_CLAIM_OPTIONS)}")
     report = {"title": "Kineto-elastodynamic study of the 4-UPS-RPS parallel robot",
               **(config.get("report") or {})}
-    execution = _execution(config.get("execution"))
+    execution = execution_settings(config.get("execution"))
     return Study(base_settings=base_settings, cases=cases, sweeps=sweeps, figures=figures,
                  claim_options=claims, report=report, config=config,
                  base_case_file=str(base_file), execution=execution,
-                 chunks=_chunks(sweeps, cases, execution["chunk_size"]))
+                 chunks=chunks_of(sweeps, cases, execution["chunk_size"]))
 
 
-def _execution(spec) -> dict:
-    spec = {} if spec is None else spec
-    if not isinstance(spec, dict):
-        raise ConfigError(f"execution: expected a mapping with chunk_size and store, got {spec!r}")
-    unknown = sorted(set(spec) - set(DEFAULT_EXECUTION))
-    if unknown:
-        raise ConfigError(f"execution: unknown key {unknown[0]!r}; expected one of: "
-                          f"{', '.join(DEFAULT_EXECUTION)}")
-    out = {**DEFAULT_EXECUTION, **spec}
-    size = out["chunk_size"]
-    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
-        raise ConfigError(f"execution.chunk_size: expected an integer >= 1, got {size!r}")
-    if out["store"] not in ("full", "indicators"):
-        raise ConfigError(f"execution.store: expected 'full' or 'indicators', got "
-                          f"{out['store']!r}")
-    return out
-
-
-def _chunks(sweeps: dict[str, Sweep], cases, size: int) -> dict[str, tuple[str, ...]]:
-    """The cases in chunks of at most ``size``: the cases in the order of the sweeps (each
-    once; the base case last if no sweep has it), cut into the fewest chunks of at most
-    ``size``, of equal sizes to within one, named ``cases.<k>``. A changed value changes one
-    case in place, so it changes one chunk."""
-    ordered = list(dict.fromkeys([*(c for sweep in sweeps.values() for c in sweep.cases),
-                                  *cases]))
-    n_chunks = -(-len(ordered) // size)
-    base, extra = divmod(len(ordered), n_chunks)
-    chunks: dict[str, tuple[str, ...]] = {}
-    start = 0
-    for k in range(n_chunks):
-        stop = start + base + (1 if k < extra else 0)
-        chunks[f"cases.{k}"] = tuple(ordered[start:stop])
-        start = stop
-    return chunks
+def _preflight(case, motions: set[str]) -> None:
+    """The workspace checks of a case's motion on a coarse grid (:func:`check_motion`), once
+    for the cases that share a mechanism and a trajectory (a sweep of masses or materials
+    moves them all alike)."""
+    key = json.dumps({"mechanism": case.settings["mechanism"],
+                      "trajectory": case.settings["trajectory"]}, sort_keys=True)
+    if key not in motions:
+        check_motion(case)
+        motions.add(key)
 
 
 def load_study(path: str | Path, overrides: dict | None = None) -> Study:

@@ -1,0 +1,47 @@
+"""How the cases of a study run: in chunks of several cases a job, storing their full
+histories or their indicators only."""
+
+from __future__ import annotations
+
+from ..errors import ConfigError
+
+DEFAULT_EXECUTION = {"chunk_size": 16, "store": "full"}
+"""How the cases run: ``chunk_size`` cases a job, ``store`` ``full`` histories or
+``indicators`` only (the schema's defaults)."""
+
+
+def execution_settings(spec) -> dict:
+    """The ``execution`` settings of a study with their defaults, validated."""
+    spec = {} if spec is None else spec
+    if not isinstance(spec, dict):
+        raise ConfigError(f"execution: expected a mapping with chunk_size and store, got {spec!r}")
+    unknown = sorted(set(spec) - set(DEFAULT_EXECUTION))
+    if unknown:
+        raise ConfigError(f"execution: unknown key {unknown[0]!r}; expected one of: "
+                          f"{', '.join(DEFAULT_EXECUTION)}")
+    out = {**DEFAULT_EXECUTION, **spec}
+    size = out["chunk_size"]
+    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
+        raise ConfigError(f"execution.chunk_size: expected an integer >= 1, got {size!r}")
+    if out["store"] not in ("full", "indicators"):
+        raise ConfigError(f"execution.store: expected 'full' or 'indicators', got "
+                          f"{out['store']!r}")
+    return out
+
+
+def chunks_of(sweeps: dict, cases, size: int) -> dict[str, tuple[str, ...]]:
+    """The cases in chunks of at most ``size``: the cases in the order of the sweeps (each
+    once; the base case last if no sweep has it), cut into the fewest chunks of at most
+    ``size``, of equal sizes to within one, named ``cases.<k>``. A changed value changes one
+    case in place, so it changes one chunk."""
+    ordered = list(dict.fromkeys([*(c for sweep in sweeps.values() for c in sweep.cases),
+                                  *cases]))
+    n_chunks = -(-len(ordered) // size)
+    base, extra = divmod(len(ordered), n_chunks)
+    chunks: dict[str, tuple[str, ...]] = {}
+    start = 0
+    for k in range(n_chunks):
+        stop = start + base + (1 if k < extra else 0)
+        chunks[f"cases.{k}"] = tuple(ordered[start:stop])
+        start = stop
+    return chunks

@@ -1,0 +1,111 @@
+"""Property: whatever document or ``--set`` override the configuration loader is given, it
+either builds a valid case or raises the project's one error type with one line — never
+another exception (hypothesis generates the inputs; the reference case is the starting point).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from elastokin.errors import ElastokinError
+from elastokin.model.config import build_case
+from elastokin.model.settings import apply_overrides, read_settings
+
+REFERENCE = Path(__file__).parents[1] / "config" / "reference.yaml"
+BASE = read_settings(REFERENCE)
+
+
+def _paths(node, prefix=()):
+    """Every dotted key of the reference settings (list items by index)."""
+    yield prefix
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from _paths(value, (*prefix, str(key)))
+    elif isinstance(node, list):
+        for k, value in enumerate(node):
+            yield from _paths(value, (*prefix, str(k)))
+
+
+KEYS = sorted(".".join(p) for p in _paths(BASE) if p)
+
+scalars = st.one_of(
+    st.none(), st.booleans(), st.integers(-10**12, 10**12),
+    st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=12),
+    st.sampled_from(["auto", "steel", "hermite3", "circle", "static", "1e-4", ".nan", "~"]))
+values = st.recursive(scalars, lambda inner: st.one_of(
+    st.lists(inner, max_size=4), st.dictionaries(st.text(max_size=6), inner, max_size=3)),
+    max_leaves=10)
+
+
+def _yaml(value) -> str:
+    return yaml.safe_dump(value, default_flow_style=True, width=10**6).strip().removesuffix(
+        "\n...").removesuffix("...").strip()
+
+
+def _either_a_case_or_one_line(settings_or_overrides, *, overrides=None):
+    try:
+        if overrides is None:
+            build_case(settings_or_overrides)
+        else:
+            build_case(apply_overrides(settings_or_overrides, overrides))
+    except ElastokinError as exc:
+        message = str(exc)
+        assert message and "\n" not in message and len(message) < 400, message
+
+
+SETTINGS = settings(max_examples=150, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow])
+
+
+@SETTINGS
+@given(key=st.sampled_from(KEYS), value=values)
+def test_any_override_of_a_known_key(key, value):
+    _either_a_case_or_one_line(BASE, overrides=[f"{key}={_yaml(value)}"])
+
+
+@SETTINGS
+@given(text=st.text(max_size=40))
+def test_any_override_text(text):
+    _either_a_case_or_one_line(BASE, overrides=[text])
+
+
+@SETTINGS
+@given(keys=st.lists(st.sampled_from(KEYS), min_size=1, max_size=3), value=values)
+def test_several_overrides_of_known_keys(keys, value):
+    _either_a_case_or_one_line(BASE, overrides=[f"{k}={_yaml(value)}" for k in keys])
+
+
+@SETTINGS
+@given(document=values)
+def test_any_document(document):
+    _either_a_case_or_one_line(document)
+
+
+@pytest.mark.parametrize("text", ["", "[", "a: *b", "a: &a [*a]", "{a: 1, a: 2}", "\x00",
+                                  "- - - - -", "? [1]\n: 2", "a: !!binary aGk=", "%YAML 9.9\n---"])
+def test_a_hostile_file_is_one_line(tmp_path, text):
+    path = tmp_path / "case.yaml"
+    path.write_text(text)
+    try:
+        build_case(read_settings(path))
+    except ElastokinError as exc:
+        assert "\n" not in str(exc) and len(str(exc)) < 400
+    else:   # pragma: no cover - none of these is a case
+        pytest.fail(f"{text!r} was accepted")
+
+
+@SETTINGS
+@given(text=st.text(max_size=200))
+def test_any_file_text(tmp_path_factory, text):
+    path = tmp_path_factory.mktemp("doc") / "case.yaml"
+    path.write_bytes(text.encode("utf-8", "surrogatepass") if not any(
+        0xD800 <= ord(c) <= 0xDFFF for c in text) else b"\xff")
+    try:
+        build_case(read_settings(path))
+    except ElastokinError as exc:
+        assert "\n" not in str(exc) and len(str(exc)) < 400
