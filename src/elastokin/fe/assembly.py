@@ -75,7 +75,10 @@ class LinkModel:
 
     def tiled(self, per_node: np.ndarray) -> np.ndarray:
         """A per-node-DOF array (..., dpn) repeated over the link's nodes: (..., N)."""
-        return np.tile(per_node, self.n_elements + 1)
+        per_node = np.asarray(per_node)
+        shape = (*per_node.shape[:-1], self.n_elements + 1, per_node.shape[-1])
+        # the same as np.tile along the last axis, without its per-repeat copies
+        return np.broadcast_to(per_node[..., None, :], shape).reshape(*shape[:-2], -1)
 
     @cached_property
     def tables(self) -> SolverTables:

@@ -100,6 +100,37 @@ def _product(scale, order, band, free, tip, T, x, z, y, out):
 
 
 @njit(cache=True)
+def _quadratic(scale, order, band, free, tip, T, x, z) -> float:
+    """xᵀ (Σ_links Gᵀ diag(c) Â diag(c) G) x for one instant: the energy of a state without
+    forming the product vector (each link's band read once)."""
+    n_l, N = scale.shape
+    n_f = free.size
+    w1 = band.shape[1]
+    total = 0.0
+    for m in range(n_l):
+        off = 6 + m * n_f
+        _gather_link(x, off, free, tip, T[m], z)
+        for i in range(N):
+            z[i] *= scale[m, order[i]]
+        for i in range(N):
+            zi = z[i]
+            acc = 0.5 * band[i, 0] * zi
+            for d in range(1, min(w1 - 1, N - 1 - i) + 1):
+                acc += band[i, d] * z[i + d]
+            total += 2.0 * zi * acc
+    return total
+
+
+@njit(cache=True)
+def _platform_quadratic(M0, x) -> float:
+    acc = 0.0
+    for i in range(6):
+        for j in range(6):
+            acc += x[i] * M0[i, j] * x[j]
+    return acc
+
+
+@njit(cache=True)
 def _platform(M0, x, out):
     for i in range(6):
         acc = 0.0
@@ -137,7 +168,6 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
     KV = np.empty(n)
     CV = np.empty(n)
     tmp = np.empty(n)
-    tmp2 = np.empty(n)
     terms = np.zeros((n_t, 6))
     for k in range(n_t):
         T = transfer[k]
@@ -164,18 +194,15 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
             for i in range(n):
                 tmp[i] = U[k + 1, i] - U[k, i]
             terms[k + 1, 2] += 0.5 * _dot(tmp, CV)
-        # the previous state under this instant's matrices
+        # the previous and the next state under this instant's matrices: quadratic forms
         if k > 0:
-            _product(t[k], order, M_band, free, tip, T, V[k - 1], z, y, tmp)
-            _platform(M0, V[k - 1], tmp)
-            _product(s[k], order, K_band, free, tip, T, U[k - 1], z, y, tmp2)
-            terms[k, 3] = 0.5 * _dot(V[k - 1], tmp) + 0.5 * _dot(U[k - 1], tmp2)
-        # the next state under this instant's matrices
+            terms[k, 3] = 0.5 * (_quadratic(t[k], order, M_band, free, tip, T, V[k - 1], z)
+                                 + _platform_quadratic(M0, V[k - 1])
+                                 + _quadratic(s[k], order, K_band, free, tip, T, U[k - 1], z))
         if k + 1 < n_t:
-            _product(t[k], order, M_band, free, tip, T, V[k + 1], z, y, tmp)
-            _platform(M0, V[k + 1], tmp)
-            _product(s[k], order, K_band, free, tip, T, U[k + 1], z, y, tmp2)
-            terms[k + 1, 4] = 0.5 * _dot(V[k + 1], tmp) + 0.5 * _dot(U[k + 1], tmp2)
+            terms[k + 1, 4] = 0.5 * (_quadratic(t[k], order, M_band, free, tip, T, V[k + 1], z)
+                                     + _platform_quadratic(M0, V[k + 1])
+                                     + _quadratic(s[k], order, K_band, free, tip, T, U[k + 1], z))
         r2 = 0.0
         norms = np.zeros(4)
         for i in range(n):
