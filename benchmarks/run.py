@@ -35,6 +35,7 @@ import scipy
 import elastokin
 import elastokin.study.spec
 from elastokin.solve import case as solver
+from elastokin.solve.compiled import integrate_trajectory
 from elastokin.solve.modal import natural_frequencies
 from elastokin.solve.newmark import MatrixStep, Rayleigh, integrate
 
@@ -75,13 +76,20 @@ def prepared(overrides=(), n_steps=1000):
     return case, asm, asm.loads()
 
 
-def newmark_rate(overrides=(), n_steps=1000, repeat=5) -> float:
-    """Newmark steps per second, matrices and loads re-evaluated at every step."""
+def newmark_rate(overrides=(), n_steps=1000, repeat=5, compiled=True) -> float:
+    """Newmark steps per second, matrices and loads re-evaluated at every step: the compiled
+    whole-trajectory loop that ``simulate`` runs, or (``compiled=False``) the step-by-step
+    path it replaced."""
     case, asm, loads = prepared(overrides, n_steps)
     damping = Rayleigh(17.2, 1.75e-5)
     u0 = np.zeros(asm.n_dof)
-    sec = median_time(lambda: integrate(lambda k: asm.step(k, damping, loads[k]), n_steps,
-                                        case.integration.time_step, u0, u0), repeat)
+    dt = case.integration.time_step
+    if compiled:
+        sec = median_time(lambda: integrate_trajectory(asm, loads, dt, u0, u0, u0,
+                                                       damping=damping), repeat)
+    else:
+        sec = median_time(lambda: integrate(lambda k: asm.step(k, damping, loads[k]), n_steps,
+                                            dt, u0, u0), repeat)
     return n_steps / sec
 
 
@@ -342,6 +350,7 @@ def main(argv=None) -> int:
     out = {"machine": machine()}
     out["newmark_steps_per_s_hermite5"] = newmark_rate()
     out["newmark_steps_per_s_hermite3"] = newmark_rate(["discretization.element=hermite3"])
+    out["newmark_steps_per_s_hermite5_step_by_step"] = newmark_rate(compiled=False)
     out["modal_10_modes_s"] = modal_time()
     out["modal_10_modes_dense_path_s"] = dense_modal_time()
     out["fast_vs_dense_max_relative_difference"] = fast_equals_dense()
@@ -369,6 +378,8 @@ def main(argv=None) -> int:
           f" scipy {m['scipy']}, BLAS threads {m['blas_threads']}")
     rows = [("Newmark steps/s, hermite5, default mesh", out["newmark_steps_per_s_hermite5"], ">= 10000"),
             ("Newmark steps/s, hermite3, default mesh", out["newmark_steps_per_s_hermite3"], ""),
+            ("  hermite5, the step-by-step path (Python per step)",
+             out["newmark_steps_per_s_hermite5_step_by_step"], ""),
             ("lowest 10 modes at one pose, ms", 1e3 * out["modal_10_modes_s"], "<= 5"),
             ("  the same on the plain dense path, ms",
              1e3 * out["modal_10_modes_dense_path_s"], ""),

@@ -76,6 +76,25 @@ sweeps:
       - {kind: stress, number: 9}
       - {kind: frequency, number: 12}
 
+# Global sensitivity (Sobol indices, SALib): uniform ranges around the reference case; Saltelli's
+# sample is base_samples x (parameters + 2) cases (here 16 x 8 = 128), which store their
+# indicators only. The links' Young's modulus and density are varied on a copy of the paper's
+# steel (its G stays 70 GPa); the damping ratio sets both Rayleigh ratios. Raise base_samples
+# (a power of 2) for tighter confidence intervals: they shrink as 1/sqrt(N).
+sensitivity:
+  base_samples: 16
+  overrides:
+    materials.custom.sampled_steel: {density: 7850, youngs_modulus: 2.06e+11, shear_modulus: 7.0e+10, poisson_ratio: 0.28, source: "the paper's steel, sampled"}
+    materials.links: sampled_steel
+  parameters:
+    platform.mass: {range: [30.0, 42.5], units: kg, long_name: platform mass}
+    section.radius: {range: [0.016, 0.024], units: m, long_name: link radius}
+    materials.custom.sampled_steel.youngs_modulus: {range: [1.9e+11, 2.2e+11], name: link_youngs_modulus, units: Pa, long_name: link Young's modulus}
+    materials.custom.sampled_steel.density: {range: [7600.0, 8100.0], name: link_density, units: kg/m^3, long_name: link density}
+    damping.ratios.0: {range: [0.01, 0.05], name: damping_ratio, also: [damping.ratios.1], units: "1", long_name: Rayleigh damping ratio}
+    mechanism.cylinder_length: {range: [0.64, 0.70], units: m, long_name: cylinder length}
+  outputs: [peak_displacement_error, peak_stress, lowest_first_frequency, mean_first_frequency]
+
 # Thresholds of the tests of the paper's claims (fractions; the report states them).
 claims:
   flat_tolerance: 0.01      # a trend is flat when its fitted change over the sweep < 1 % of the mean

@@ -31,6 +31,14 @@ sweeps:
     figures:
       - {kind: stress, number: 9}
 
+sensitivity:
+  base_samples: 8                  # 8 x (2 + 2) = 32 cases of the short path
+  parameters:
+    platform.mass: {range: [30.0, 42.5], units: kg, long_name: platform mass}
+    section.radius: {range: [0.016, 0.024], units: m, long_name: link radius}
+  outputs: [peak_displacement_error, lowest_first_frequency]
+  resamples: 50
+
 report:
   validation:
     element_counts: [1, 2, 4, 8]

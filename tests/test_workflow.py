@@ -58,9 +58,12 @@ def test_every_expected_file_exists(tiny):
                  ("opensees", "mesh_convergence", "time_step_convergence", "balances")]
     expected += [results / "validation" / f"{f}.{ext}" for f in VALIDATION_FIGURES
                  for ext in ("png", "svg")]
+    expected += [results / "sensitivity" / "sobol.nc", results / "tables" / "sobol_ranking.csv",
+                 results / "figures" / "sensitivity.png", results / "figures" / "sensitivity.svg"]
     missing = [str(p.relative_to(workdir)) for p in expected if not p.is_file()]
     assert not missing
-    assert len(study.cases) == 3  # base, one more mass, one more link material
+    # base, one more mass, one more link material, and the sensitivity sample's 8 x (2 + 2)
+    assert len(study.cases) == 3 + 32 and len(study.sensitivity_cases) == 32
 
 
 def test_sweeps_have_their_parameter_as_a_dimension(tiny):
@@ -94,7 +97,8 @@ def test_report_holds_every_figure_and_the_claims(tiny):
     for name in VALIDATION_FIGURES:
         assert f'id="validation_{name}"' in html
     assert html.count('src="data:image/png;base64,') == len(study.figures) + len(
-        VALIDATION_FIGURES)
+        VALIDATION_FIGURES) + 1                      # and the sensitivity figure
+    assert 'id="sensitivity"' in html
     assert not re.search(r'(src|href)="(https?:)?//', html)  # self-contained
     assert 'id="claims"' in html
     for verdict in ("reproduced", "not tested"):

@@ -11,9 +11,11 @@ import hashlib
 import json
 import os
 import shutil
+import warnings
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 from joblib import Parallel, delayed
 
@@ -76,7 +78,7 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
                          f"{len(outputs)}")
     indicators_only = indicators_only or [False] * len(settings)
     solver = source_digest("solver") if cache is not None else ""
-    written, failed = [], []
+    written, failed, said = [], [], set()
     for case_settings, output, reduce in zip(settings, outputs, indicators_only):
         output = Path(output)
         name = case_settings.get("name", output.stem)
@@ -88,12 +90,18 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
             continue
         start = time.perf_counter()
         try:
-            case = build_case(case_settings)
-            ds = run(case)
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                case = build_case(case_settings)
+                ds = run(case)
         except ElastokinError as exc:
             log(f"elastokin: error: {name}: {exc}")
             failed.append(exc)
             continue
+        for message in dict.fromkeys(str(w.message) for w in caught):
+            if message not in said:        # a warning that every case shares, said once
+                said.add(message)
+                log(f"elastokin: warning: {message}")
         summary = (f"{case.name}: {ds.sizes['time'] - 1} steps, {ds.attrs['n_dof']} DOF, "
                    f"{time.perf_counter() - start:.2f} s; max |displacement error| "
                    f"{float(ds.displacement_error_magnitude.max()) * 1e6:.3f} um, max "
@@ -109,6 +117,23 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
     if failed:
         raise failed[0]
     return written
+
+
+def sensitivity_outputs(datasets, spec) -> np.ndarray:
+    """The outputs (n_cases, n_outputs) of a sensitivity sample's case datasets (paths or
+    datasets, in the sample's order), from their indicators
+    (:func:`elastokin.study.sensitivity.outputs_of`)."""
+    import xarray as xr
+
+    from .io.netcdf import read_dataset
+    from .study.sensitivity import outputs_of
+
+    tables = []
+    for k, item in enumerate(datasets):
+        ds = read_dataset(item) if not isinstance(item, xr.Dataset) else item
+        tables.append(indicator_table(ds, "sensitivity").assign(case=str(k)))
+    return outputs_of(pd.concat(tables, ignore_index=True), [str(k) for k in range(len(tables))],
+                      spec.outputs)
 
 
 def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs: int = 1, *,

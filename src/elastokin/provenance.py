@@ -21,7 +21,8 @@ from ._version import __version__
 STAGES = {
     "solver": ("model", "fe", "solve"),
     "study": ("study",),
-    "plotting": ("present/figures.py", "present/validation_figures.py"),
+    "plotting": ("present/figures.py", "present/validation_figures.py",
+                 "present/sensitivity_figures.py"),
     "report": ("present/report",),
     "validation": ("validation",),
 }

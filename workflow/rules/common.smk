@@ -12,6 +12,8 @@ from elastokin.model.settings import read_settings
 from elastokin.present.captions import rst_text
 from elastokin.present.validation_figures import VALIDATION_FIGURES
 from elastokin.study import spec as ek
+from elastokin.study.sensitivity import spec_as_dict
+from elastokin.present.sensitivity_figures import SENSITIVITY_CAPTION
 
 
 def study_config_dir():
@@ -97,6 +99,18 @@ def validation_figure_inputs(names):
     return inputs
 
 
+SENSITIVITY_TARGETS = (
+    [
+        "results/sensitivity/sobol.nc",
+        "results/tables/sobol_ranking.csv",
+        "results/figures/sensitivity.png",
+        "results/figures/sensitivity.svg",
+    ]
+    if STUDY.sensitivity is not None
+    else []
+)
+
+
 def all_targets():
     """Everything `snakemake` builds by default: every case, sweep, table, figure, the
     validation datasets and figures (VALIDATION_TARGETS, validation.smk), the report."""
@@ -109,6 +123,7 @@ def all_targets():
             "results/figures/{figure}.{ext}", figure=STUDY.figures, ext=("png", "svg")
         ),
         *VALIDATION_TARGETS,
+        *SENSITIVITY_TARGETS,
         "results/report/report.html",
         "results/report/report.pdf",
     ]

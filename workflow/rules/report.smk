@@ -15,6 +15,8 @@ rule report:
         validation_figures=expand(
             "results/validation/{name}.png", name=VALIDATION_FIGURES
         ),
+        sensitivity=SENSITIVITY_TARGETS[:1],
+        sensitivity_figure=SENSITIVITY_TARGETS[2:3],
     output:
         html="results/report/report.html",
         pdf="results/report/report.pdf",

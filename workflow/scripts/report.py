@@ -11,5 +11,10 @@ with logged(smk.log[0]):
                   for name in ("opensees", "mesh", "time_step", "balances")}
     validation["figures"] = dict(zip(smk.params.validation_figures,
                                      smk.input.validation_figures))
+    sensitivity = None
+    if smk.input.sensitivity:
+        sensitivity = {"dataset": smk.input.sensitivity[0],
+                       "figure": smk.input.sensitivity_figure[0]}
     write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
-                 figures, smk.output.html, smk.output.pdf, validation=validation)
+                 figures, smk.output.html, smk.output.pdf, validation=validation,
+                 sensitivity=sensitivity)

@@ -39,10 +39,9 @@ from ..model.motion import check_motion
 from ..model.schema import validate_against
 from ..model.settings import apply_overrides, read_settings
 from .execution import DEFAULT_EXECUTION, chunks_of, execution_settings
-from .figures import NAME, Figure, figure_spec
-
-BASE = "base"
-"""Name of the base case."""
+from .figures import Figure, figure_spec
+from .names import BASE, _get, _override, case_name, format_value
+from .sensitivity import SobolSpec, points, sample, sobol_spec
 
 DEFAULT_CLAIM_OPTIONS = {
     "flat_tolerance": 0.01,
@@ -149,6 +148,8 @@ class Study:
     config: dict
     base_case_file: str
     execution: dict = field(default_factory=lambda: dict(DEFAULT_EXECUTION))
+    sensitivity: SobolSpec | None = None
+    sensitivity_cases: tuple[str, ...] = ()
     chunks: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def case_settings(self, name: str) -> dict:
@@ -169,6 +170,8 @@ class Study:
 
     def stores_indicators_only(self, case: str) -> bool:
         """Whether the dataset of ``case`` keeps its indicators only (never the base case)."""
+        if case in self.sensitivity_cases:
+            return True                 # a sample of many cases: its indicators only
         return self.execution["store"] == "indicators" and case != BASE
 
     def sweep(self, name: str) -> Sweep:
@@ -200,61 +203,6 @@ class Study:
 def _digest(data) -> str:
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(text.encode()).hexdigest()
-
-
-def _override(key: str, value) -> str:
-    """``key=value`` as :func:`~elastokin.model.settings.apply_overrides` reads it: strings verbatim (read
-    as YAML 1.2 like ``--set``, so ``1e-4`` is a number), anything else as JSON."""
-    return f"{key}={value if isinstance(value, str) else json.dumps(value)}"
-
-
-def format_value(value) -> str:
-    """A parameter value as it appears in a case name: numbers to 6 significant digits.
-
-    >>> format_value(26.28), format_value(0.016), format_value(0.30000000000000004), format_value(5)
-    ('26.28', '0.016', '0.3', '5')
-    """
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    text = str(value)
-    if not NAME.match(text):
-        raise ConfigError(f"sweep value {value!r}: expected a number or a name of letters, "
-                          "digits, '_', '.', '+', '-' (it becomes part of a file name)")
-    return text
-
-
-def case_name(changes: dict[str, Any]) -> str:
-    """The case name of the changes ``{dotted key: value}`` to the base case (sorted by key).
-
-    >>> case_name({}), case_name({"platform.mass": 26.28})
-    ('base', 'platform_mass-26.28')
-    >>> case_name({"materials.platform": "steel", "materials.links": "copper"})
-    'materials_links-copper__materials_platform-steel'
-    """
-    if not changes:
-        return BASE
-    return "__".join(f"{key.replace('.', '_')}-{format_value(value)}"
-                     for key, value in sorted(changes.items()))
-
-
-def _get(settings, key: str):
-    node = settings
-    for part in key.split("."):
-        if isinstance(node, list) and part.lstrip("-").isdigit() and \
-                -len(node) <= int(part) < len(node):
-            node = node[int(part)]
-        elif isinstance(node, dict) and part in node:
-            node = node[part]
-        else:
-            return _MISSING
-    return node
-
-
-_MISSING = object()
 
 
 def _parameters(sweep_name: str, spec: dict, mode: str) -> tuple[Parameter, ...]:
@@ -337,7 +285,7 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
     """
     validate_against(config, study_schema(), "study configuration")
     config = copy.deepcopy(config)
-    known = {"base_case", "overrides", "sweeps", "claims", "report", "execution"}
+    known = {"base_case", "overrides", "sweeps", "claims", "report", "execution", "sensitivity"}
     unknown = sorted(set(config) - known)
     if unknown:
         raise ConfigError(f"study configuration: unknown key {unknown[0]!r}; expected one of: "
@@ -420,11 +368,41 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
                           f"{', '.join(DEFAULT_CLAIM_OPTIONS)}")
     report = {"title": "Kineto-elastodynamic study of the 4-UPS-RPS parallel robot",
               **(config.get("report") or {})}
+    sensitivity, sensitivity_cases = None, ()
+    if config.get("sensitivity"):
+        sensitivity, sensitivity_cases = _sensitivity_cases(config["sensitivity"], base_settings,
+                                                            cases, motions)
     execution = execution_settings(config.get("execution"))
     return Study(base_settings=base_settings, cases=cases, sweeps=sweeps, figures=figures,
                  claim_options=claims, report=report, config=config,
                  base_case_file=str(base_file), execution=execution,
+                 sensitivity=sensitivity, sensitivity_cases=sensitivity_cases,
                  chunks=chunks_of(sweeps, cases, execution["chunk_size"]))
+
+
+def _sensitivity_cases(config: dict, base_settings: dict, cases: dict, motions: set[str]):
+    """The cases of a sensitivity study (``sobol-<k>``, the Saltelli sample in its order),
+    each built and checked like a sweep's, added to ``cases``."""
+    spec = sobol_spec(config)
+    common = [_override(k, v) for k, v in (config.get("overrides") or {}).items()]
+    names = []
+    with warnings.catch_warnings(record=True) as caught:   # said once below, not per case
+        warnings.simplefilter("always")
+        for k, point in enumerate(points(spec, sample(spec))):
+            name = f"sobol-{k:05d}"
+            change_list = (*common, *(_override(key, v) for key, v in point.items()))
+            settings = apply_overrides(base_settings, change_list)
+            settings["name"] = name
+            try:
+                _preflight(build_case(settings), motions)
+            except (ConfigError, WorkspaceError) as exc:
+                raise ConfigError(f"sensitivity: case {name!r}: {exc}") from None
+            cases[name] = change_list
+            names.append(name)
+    if caught:
+        warnings.warn(f"sensitivity: {len(caught)} warnings over the sample's cases, e.g. "
+                      f"{caught[0].message}", ConfigWarning, stacklevel=2)
+    return spec, tuple(names)
 
 
 def _preflight(case, motions: set[str]) -> None:

@@ -66,8 +66,29 @@ ASSUMPTIONS = (
 )
 
 
+def sensitivity_context(sensitivity: dict | None) -> dict | None:
+    """The sensitivity chapter (plain data): per output the parameters ranked by their total
+    index, with both indices and their intervals, and the figure; None without a study."""
+    if not sensitivity:
+        return None
+    from ...study.sensitivity import ranking
+
+    ds = sensitivity["dataset"]
+    ds = read_dataset(ds) if isinstance(ds, (str, os.PathLike)) else ds
+    long_names = dict(zip(ds["output"].values, ds["output_long_name"].values))
+    ranges = [{"name": str(n), "key": str(k), "low": fmt(float(lo)), "high": fmt(float(hi)),
+               "units": str(u)} for n, k, lo, hi, u in zip(
+                   ds["parameter"].values, ds["parameter_key"].values, ds["low"].values,
+                   ds["high"].values, ds["parameter_units"].values)]
+    return {"ranking": [{**r, "long_name": str(long_names[r["output"]])} for r in ranking(ds)],
+            "ranges": ranges, "n_cases": int(ds.attrs["n_cases"]),
+            "base_samples": [int(n) for n in ds["base_samples"].values],
+            "method": ds.attrs.get("method", ""),
+            "figure": png_data_uri(sensitivity["figure"]) if sensitivity.get("figure") else None}
+
+
 def build_context(meta: dict, base_case, table, claims: list[dict], figures: dict,
-                  validation: dict | None = None) -> dict:
+                  validation: dict | None = None, sensitivity: dict | None = None) -> dict:
     """Everything the template shows, as plain data (``validation``: see
     :func:`validation_context`)."""
     ds = read_dataset(base_case) if isinstance(base_case, (str, os.PathLike)) else base_case
@@ -120,6 +141,7 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
         "claim_options": meta["claim_options"],
         "summary": {v: verdicts.count(v) for v in ("reproduced", "not reproduced", "not tested")},
         "validation": validation_context(validation),
+        "sensitivity": sensitivity_context(sensitivity),
     }
 
 
@@ -150,7 +172,8 @@ def write_pdf(html: str, path) -> Path:
 
 
 def write_report(meta: dict, base_case, table, claims, figures: dict, html_path, pdf_path=None,
-                 template=None, validation: dict | None = None) -> dict[str, Path]:
+                 template=None, validation: dict | None = None,
+                 sensitivity: dict | None = None) -> dict[str, Path]:
     """Write the report as HTML (and PDF).
 
     Parameters
@@ -173,8 +196,8 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
     if isinstance(claims, (str, os.PathLike)):
         claims = json.loads(Path(claims).read_text())
     claims = [c if isinstance(c, dict) else c.as_dict() for c in claims]
-    html = render_html(build_context(meta, base_case, table, claims, figures, validation),
-                       template)
+    html = render_html(build_context(meta, base_case, table, claims, figures, validation,
+                                     sensitivity), template)
     out = {"html": atomic_write(Path(html_path), lambda tmp: Path(tmp).write_text(html))}
     if pdf_path is not None:
         out["pdf"] = write_pdf(html, pdf_path)

@@ -100,6 +100,42 @@ properties:
           studies; the base case always keeps its histories)
         enum: [full, indicators]
         default: full
+  sensitivity:
+    type: object
+    additionalProperties: false
+    description: >
+      a global sensitivity study (Sobol indices): uniform ranges of case keys, Saltelli's sample
+      of base_samples × (parameters + 2) cases, their indicators as outputs
+    required: [parameters]
+    properties:
+      parameters:
+        type: object
+        minProperties: 2
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [range]
+          properties:
+            range: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+            name: {type: string, pattern: "^[A-Za-z_][A-Za-z0-9_]*$"}
+            units: {type: string}
+            long_name: {type: string}
+            also:
+              type: array
+              description: more dotted keys that take the same value
+              items: {type: string}
+      base_samples: {type: integer, minimum: 8, default: 64}
+      outputs:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [peak_displacement_error, peak_stress, lowest_first_frequency,
+                       mean_first_frequency]}
+      seed: {type: integer, default: 1}
+      resamples: {type: integer, minimum: 10, default: 200}
+      overrides:
+        type: object
+        description: dotted case keys changed for the cases of the sample only
   study:
     type: string
     description: >
