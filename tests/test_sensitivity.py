@@ -52,12 +52,12 @@ def indices():
 def test_ishigami_indices_match_the_closed_form(indices):
     _, ds = indices
     last = ds.isel(base_samples=-1).sel(output="ishigami")
-    for name in FIRST:
+    for name, first in FIRST.items():
         s1, st = float(last.first_order.sel(parameter=name)), float(last.total.sel(parameter=name))
         c1 = float(last.first_order_confidence.sel(parameter=name))
         ct = float(last.total_confidence.sel(parameter=name))
         # the estimate within its own interval (×3) or 0.02, whichever is wider
-        assert abs(s1 - FIRST[name]) < max(3 * c1, 0.02), (name, s1, FIRST[name], c1)
+        assert abs(s1 - first) < max(3 * c1, 0.02), (name, s1, first, c1)
         assert abs(st - TOTAL[name]) < max(3 * ct, 0.02), (name, st, TOTAL[name], ct)
 
 
