@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from elastokin.errors import ElastokinError
@@ -64,6 +64,7 @@ SETTINGS = settings(max_examples=150, deadline=None,
 
 @SETTINGS
 @given(key=st.sampled_from(KEYS), value=values)
+@example(key="damping", value={"\n": 0})        # once found: a key holding a line break
 def test_any_override_of_a_known_key(key, value):
     _either_a_case_or_one_line(BASE, overrides=[f"{key}={_yaml(value)}"])
 

@@ -90,8 +90,10 @@ def test_case_names_are_clean_and_sorted():
 
 def test_reference_study_computes_every_case_once():
     study = load_study(CONFIG / "config.yaml")
-    # base + 4 masses + 4 radii + 8 material combinations (aluminium on steel is the base)
-    assert len(study.cases) == 17
+    # base + 4 masses + 4 radii + 8 material combinations (aluminium on steel is the base),
+    # and the sensitivity sample: 16 base samples x (6 parameters + 2)
+    assert len(study.sensitivity_cases) == 16 * 8
+    assert len(study.cases) == 17 + 16 * 8
     mass = study.sweeps["platform_mass"]
     assert mass.dims == ("platform_mass",)
     assert mass.cases[2] == BASE  # 36.28 kg is the base case
@@ -373,8 +375,11 @@ def test_run_study_without_snakemake(tmp_path):
 
     out = run_study(CONFIG / "tiny.yaml", tmp_path / "results", n_jobs=1, figures=False,
                     report=False)
-    assert sorted(p.name for p in (tmp_path / "results" / "cases").iterdir()) == \
+    names = sorted(p.name for p in (tmp_path / "results" / "cases").iterdir())
+    assert [n for n in names if not n.startswith("sobol-")] == \
         ["base.nc", "materials_links-aluminium.nc", "platform_mass-26.28.nc"]
+    assert len(names) == 3 + 32                              # and the sensitivity sample
+    assert (tmp_path / "results" / "sensitivity" / "sobol.nc").is_file()
     verdict = {r.claim.number: r.verdict for r in out["claims"]}
     assert verdict[4] == "reproduced"       # 5.8 MPa on limb 1 from the first step on
     assert verdict[2] == "not tested"       # the tiny study has no radius sweep

@@ -186,6 +186,13 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
                                results / "tables" / "claims.csv")
     out = {"study": study, "claims": claims, "cases": paths, "sweeps": sweep_paths,
            "indicators": table_path, "claims_table": claims_path}
+    if study.sensitivity is not None:
+        from .study.sensitivity import analyze, sample
+
+        spec = study.sensitivity
+        ds = analyze(spec, sample(spec),
+                     sensitivity_outputs([paths[n] for n in study.sensitivity_cases], spec))
+        out["sensitivity"] = write_dataset(ds, results / "sensitivity" / "sobol.nc")
     if figures or report:
         from .present import figures as plotting
 

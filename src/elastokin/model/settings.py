@@ -19,7 +19,10 @@ from ..errors import ConfigError
 
 
 def _key(path) -> str:
-    return ".".join(str(p) for p in path) or "<top level>"
+    """A dotted key for a message; a key with control characters is shown escaped, so that
+    the message stays one line."""
+    return ".".join(str(p).encode("unicode_escape").decode("ascii") if any(
+        ord(c) < 32 or ord(c) == 127 for c in str(p)) else str(p) for p in path) or "<top level>"
 
 
 MAX_FILE_BYTES = 1 << 20

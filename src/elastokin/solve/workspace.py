@@ -1,0 +1,176 @@
+"""Workspace maps: the structure of the robot analysed pose by pose over a grid of platform
+positions, without time integration.
+
+At each pose of the grid (the case's platform orientation; the height of B set by the R-P-S
+constraint, so that the spherical joint of each R-P-S limb stays in its plane) the robot is at
+rest under gravity, and the map holds:
+
+* the static platform displacement h_0 = (K_q⁻¹ Q_q)_0 under the weight of the platform and
+  the links;
+* the platform's 6 × 6 static stiffness K_p — the Schur complement of K_q onto the platform,
+  K_p = K_00 − Σ_m B_mᵀ D_m⁻¹ B_m, from the banded Cholesky factorization (K_p = S Sᵀ with S
+  its lower factor) — its compliance C_p = K_p⁻¹ and its smallest eigenvalue (the weakest
+  direction; translations in N/m, rotations in N m/rad: the eigenvalue mixes them, so it is
+  given for the translational block too);
+* the lowest natural frequencies, the peak von Mises stress of the links under the static
+  load, the wrench matrix's condition number and the limb lengths.
+
+A pose outside the stroke, off an R-P-S plane or too ill-conditioned is masked with its reason
+(``mask``), never an error.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..model import kinematics
+from ..model.config import Case
+from ..model.trajectory import _pose_history
+from ..quantities import COMPONENTS
+from .case import build_assembler, frequencies_at
+from .stress import equivalent_stress
+
+MASK_REASONS = ("", "outside the stroke", "off the R-P-S plane", "near a singularity")
+"""The values of ``mask``: empty for a pose that is analysed."""
+
+
+def grid_poses(case: Case, x, y, orientation=None):
+    """The poses of a grid of platform positions (x, y) in the fixed frame, at rest: B's
+    height from the R-P-S constraint of the first R-P-S limb. Returns (PoseHistory over the
+    flattened grid, z (len(x), len(y)))."""
+    mech = case.mechanism
+    if orientation is None:
+        p = case.trajectory.parameters
+        orientation = p.get("orientation", p.get("start_orientation", (0.0, 0.0, 0.0)))
+    X, Y = np.meshgrid(np.asarray(x, float), np.asarray(y, float), indexing="ij")
+    n = X.size
+    angles = np.broadcast_to(np.asarray(orientation, float), (n, 3)).copy()
+    still = np.zeros((n, 3))
+    poses = _pose_history(np.arange(n, dtype=float), np.zeros((n, 3)), still, still, angles,
+                          still, still)
+    position = np.stack([X.ravel(), Y.ravel(), np.zeros(n)], axis=1)
+    if mech.revolute_limbs:
+        k, axis = next(iter(mech.revolute_limbs.items()))
+        axis = np.asarray(axis, float)
+        if abs(axis[2]) < 1e-9:
+            raise ValueError("workspace maps solve B's height from an R-P-S plane with a "
+                             "revolute axis that is not horizontal in z; this one is")
+        arm = poses.rotation @ mech.platform_points[k]
+        base = mech.base_points[k]
+        position[:, 2] = (axis @ base - arm @ axis - axis[0] * position[:, 0]
+                          - axis[1] * position[:, 1]) / axis[2]
+    poses = _pose_history(poses.time, position, still, still, angles, still, still)
+    return poses, position[:, 2].reshape(X.shape)
+
+
+def _masks(case: Case, poses, kin) -> np.ndarray:
+    mech = case.mechanism
+    reason = np.zeros(len(poses.time), dtype=int)
+    outside = ((kin.length < mech.min_length) | (kin.length > mech.max_length)).any(axis=1)
+    off = np.zeros_like(outside)
+    for k, axis in mech.revolute_limbs.items():
+        residual = kinematics.rps_constraint_residual(kin, mech.base_points, k, axis)
+        off |= np.abs(residual) > mech.plane_tolerance
+    axes = mech.revolute_limbs
+    W = kinematics.wrench_matrix(kin, list(axes), list(axes.values()),
+                                 characteristic_length=mech.wrench_length_scale)
+    cond = kinematics.condition_number(W)
+    reason[cond > mech.max_condition_number] = 3
+    reason[off] = 2
+    reason[outside] = 1
+    return reason, cond
+
+
+def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Dataset:
+    """The workspace map of ``case`` over the positions ``x`` × ``y`` (m) of B.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over (x, y): ``z`` (B's height), ``mask`` (index into :data:`MASK_REASONS`),
+        ``condition_number``, ``limb_length`` (…, limb), ``static_displacement``
+        (…, component), ``stiffness`` and ``compliance`` (…, row, column),
+        ``min_stiffness_eigenvalue``, ``min_translational_stiffness``, ``natural_frequency``
+        (…, mode), ``peak_static_stress``; NaN where masked.
+    """
+    mech = case.mechanism
+    poses, z = grid_poses(case, x, y, orientation)
+    kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
+    reason, cond = _masks(case, poses, kin)
+    n = len(poses.time)
+    disp = np.full((n, 6), np.nan)
+    stiff = np.full((n, 6, 6), np.nan)
+    comp = np.full((n, 6, 6), np.nan)
+    freq = np.full((n, n_modes), np.nan)
+    stress = np.full(n, np.nan)
+    ok = np.flatnonzero(reason == 0)
+    if ok.size:
+        sub = _pose_history(poses.time[ok], poses.position[ok], poses.velocity[ok],
+                            poses.acceleration[ok], poses.angles[ok], poses.velocity[ok],
+                            poses.velocity[ok])
+        sub_kin = kinematics.inverse_kinematics(sub, mech.base_points, mech.platform_points)
+        asm = build_assembler(case, sub, sub_kin)
+        loads = asm.loads()
+        U = np.zeros((len(ok), asm.n_dof))
+        for j, k in enumerate(ok):
+            factor = asm.combined(j, 0.0, 1.0).factor()     # K_q of the pose, banded
+            U[j] = factor.solve(loads[j])
+            disp[k] = U[j, :6]
+            stiff[k] = factor.S @ factor.S.T                # the Schur complement onto h_0
+            comp[k] = np.linalg.inv(stiff[k])
+        freq[ok] = frequencies_at(asm, range(len(ok)), n_modes, sub.time)
+        strains = asm.strains(U, np.arange(len(ok)))
+        sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
+                                  G=mech.link_material.shear_modulus, r=mech.section.radius,
+                                  formula=case.stress_formula)
+        stress[ok] = sigma.reshape(len(ok), -1).max(axis=1)
+    eig = np.full(n, np.nan)
+    trans = np.full(n, np.nan)
+    eig[ok] = np.linalg.eigvalsh(stiff[ok])[:, 0]
+    trans[ok] = np.linalg.eigvalsh(stiff[ok][:, :3, :3])[:, 0]
+    shape = z.shape
+
+    def grid(a):
+        return np.asarray(a).reshape(*shape, *np.asarray(a).shape[1:])
+    dims = ("x", "y")
+    return xr.Dataset(
+        {"z": (dims, z, {"units": "m", "long_name": "height of B (R-P-S constraint)"}),
+         "mask": (dims, grid(reason), {"units": "1", "long_name": "why a pose is not analysed",
+                                       "flag_values": np.arange(4),
+                                       "flag_meanings": "analysed outside_the_stroke "
+                                                        "off_the_RPS_plane near_a_singularity"}),
+         "condition_number": (dims, grid(cond), {"units": "1",
+                                                "long_name": "condition number of the wrench matrix"}),
+         "limb_length": ((*dims, "limb"), grid(kin.length), {"units": "m",
+                                                           "long_name": "limb length"}),
+         "static_displacement": ((*dims, "component"), grid(disp), {
+             "units": "m (x, y, z); rad (rx, ry, rz)",
+             "long_name": "static platform displacement under gravity"}),
+         "stiffness": ((*dims, "row", "column"), grid(stiff), {
+             "units": "N/m, N, N m/rad by block",
+             "long_name": "platform static stiffness matrix (Schur complement onto h_0)"}),
+         "compliance": ((*dims, "row", "column"), grid(comp), {
+             "units": "m/N, 1/N, rad/(N m) by block", "long_name": "platform static compliance"}),
+         "min_stiffness_eigenvalue": (dims, grid(eig), {
+             "units": "mixed (N/m and N m/rad)",
+             "long_name": "smallest eigenvalue of the platform stiffness matrix"}),
+         "min_translational_stiffness": (dims, grid(trans), {
+             "units": "N/m", "long_name": "smallest eigenvalue of the translational block"}),
+         "natural_frequency": ((*dims, "mode"), grid(freq), {"units": "Hz",
+                                                            "long_name": "natural frequency"}),
+         "peak_static_stress": (dims, grid(stress), {
+             "units": "Pa", "long_name": "peak equivalent stress of the links under gravity"})},
+        coords={"x": ("x", np.asarray(x, float), {"units": "m", "long_name": "x of B"}),
+                "y": ("y", np.asarray(y, float), {"units": "m", "long_name": "y of B"}),
+                "limb": ("limb", list(mech.limb_names), {"long_name": "limb"}),
+                "component": ("component", list(COMPONENTS),
+                              {"long_name": "platform displacement component"}),
+                "row": ("row", list(COMPONENTS), {"long_name": "stiffness row"}),
+                "column": ("column", list(COMPONENTS), {"long_name": "stiffness column"}),
+                "mode": ("mode", np.arange(1, n_modes + 1), {"long_name": "mode number"})},
+        attrs={"title": f"elastokin workspace map of case {case.name!r}",
+               "configuration": case.text,
+               "orientation_rad": np.asarray(poses.angles[0], float),
+               "mask_reasons": "; ".join(f"{k}: {r or 'analysed'}"
+                                         for k, r in enumerate(MASK_REASONS))})
