@@ -20,6 +20,7 @@ include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/workspace.smk"
 include: "workflow/rules/report.smk"
 
 

@@ -95,6 +95,13 @@ sensitivity:
     mechanism.cylinder_length: {range: [0.64, 0.70], units: m, long_name: cylinder length}
   outputs: [peak_displacement_error, peak_stress, lowest_first_frequency, mean_first_frequency]
 
+# A map of the structure at rest over the platform positions around the path (B's height from
+# the R-P-S constraint, the base case's orientation): 41 x 41 poses.
+workspace_map:
+  x: {range: [0.80, 1.10], n: 41}      # m
+  y: {range: [-0.30, 0.00], n: 41}     # m
+  n_modes: 3
+
 # Thresholds of the tests of the paper's claims (fractions; the report states them).
 claims:
   flat_tolerance: 0.01      # a trend is flat when its fitted change over the sweep < 1 % of the mean

@@ -39,6 +39,11 @@ sensitivity:
   outputs: [peak_displacement_error, lowest_first_frequency]
   resamples: 50
 
+workspace_map:
+  x: {range: [0.88, 0.96], n: 3}
+  y: {range: [-0.19, -0.11], n: 3}
+  n_modes: 2
+
 report:
   validation:
     element_counts: [1, 2, 4, 8]

@@ -314,4 +314,5 @@ def test_cluster_and_local_runs_give_the_same_datasets_and_tables(runs):
             continue
         compared += 1
     kinds = {rel.parts[0] for rel in files if rel.suffix in (".nc", ".csv", ".json")}
-    assert kinds == {"cases", "sweeps", "tables", "validation", "sensitivity"} and compared >= 15
+    assert kinds == {"cases", "sweeps", "tables", "validation", "sensitivity",
+                     "workspace"} and compared >= 15

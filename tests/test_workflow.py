@@ -60,6 +60,8 @@ def test_every_expected_file_exists(tiny):
                  for ext in ("png", "svg")]
     expected += [results / "sensitivity" / "sobol.nc", results / "tables" / "sobol_ranking.csv",
                  results / "figures" / "sensitivity.png", results / "figures" / "sensitivity.svg"]
+    expected += [results / "workspace" / "map.nc", results / "figures" / "workspace_map.png",
+                 results / "figures" / "workspace_map.svg"]
     missing = [str(p.relative_to(workdir)) for p in expected if not p.is_file()]
     assert not missing
     # base, one more mass, one more link material, and the sensitivity sample's 8 x (2 + 2)
@@ -97,8 +99,8 @@ def test_report_holds_every_figure_and_the_claims(tiny):
     for name in VALIDATION_FIGURES:
         assert f'id="validation_{name}"' in html
     assert html.count('src="data:image/png;base64,') == len(study.figures) + len(
-        VALIDATION_FIGURES) + 1                      # and the sensitivity figure
-    assert 'id="sensitivity"' in html
+        VALIDATION_FIGURES) + 2         # and the sensitivity and workspace figures
+    assert 'id="sensitivity"' in html and 'id="workspace"' in html
     assert not re.search(r'(src|href)="(https?:)?//', html)  # self-contained
     assert 'id="claims"' in html
     for verdict in ("reproduced", "not tested"):

@@ -193,6 +193,13 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
         ds = analyze(spec, sample(spec),
                      sensitivity_outputs([paths[n] for n in study.sensitivity_cases], spec))
         out["sensitivity"] = write_dataset(ds, results / "sensitivity" / "sobol.nc")
+    if study.workspace is not None:
+        from .solve.workspace import workspace_map_parallel
+
+        grid = study.workspace
+        ds = workspace_map_parallel(build_case(study.base_settings), grid["x"], grid["y"],
+                                    n_modes=grid["n_modes"], n_jobs=n_jobs)
+        out["workspace"] = write_dataset(ds, results / "workspace" / "map.nc")
     if figures or report:
         from .present import figures as plotting
 

@@ -14,6 +14,7 @@ from elastokin.present.validation_figures import VALIDATION_FIGURES
 from elastokin.study import spec as ek
 from elastokin.study.sensitivity import spec_as_dict
 from elastokin.present.sensitivity_figures import SENSITIVITY_CAPTION
+from elastokin.present.workspace_figures import WORKSPACE_CAPTION
 
 
 def study_config_dir():
@@ -111,6 +112,17 @@ SENSITIVITY_TARGETS = (
 )
 
 
+WORKSPACE_TARGETS = (
+    [
+        "results/workspace/map.nc",
+        "results/figures/workspace_map.png",
+        "results/figures/workspace_map.svg",
+    ]
+    if STUDY.workspace is not None
+    else []
+)
+
+
 def all_targets():
     """Everything `snakemake` builds by default: every case, sweep, table, figure, the
     validation datasets and figures (VALIDATION_TARGETS, validation.smk), the report."""
@@ -124,6 +136,7 @@ def all_targets():
         ),
         *VALIDATION_TARGETS,
         *SENSITIVITY_TARGETS,
+        *WORKSPACE_TARGETS,
         "results/report/report.html",
         "results/report/report.pdf",
     ]

@@ -17,6 +17,8 @@ rule report:
         ),
         sensitivity=SENSITIVITY_TARGETS[:1],
         sensitivity_figure=SENSITIVITY_TARGETS[2:3],
+        workspace=WORKSPACE_TARGETS[:1],
+        workspace_figure=WORKSPACE_TARGETS[1:2],
     output:
         html="results/report/report.html",
         pdf="results/report/report.pdf",

@@ -15,6 +15,9 @@ with logged(smk.log[0]):
     if smk.input.sensitivity:
         sensitivity = {"dataset": smk.input.sensitivity[0],
                        "figure": smk.input.sensitivity_figure[0]}
+    workspace = None
+    if smk.input.workspace:
+        workspace = {"dataset": smk.input.workspace[0], "figure": smk.input.workspace_figure[0]}
     write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
                  figures, smk.output.html, smk.output.pdf, validation=validation,
-                 sensitivity=sensitivity)
+                 sensitivity=sensitivity, workspace=workspace)

@@ -174,3 +174,19 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
                "orientation_rad": np.asarray(poses.angles[0], float),
                "mask_reasons": "; ".join(f"{k}: {r or 'analysed'}"
                                          for k, r in enumerate(MASK_REASONS))})
+
+
+def workspace_map_parallel(case: Case, x, y, orientation=None, n_modes: int = 3,
+                           n_jobs: int = 1) -> xr.Dataset:
+    """:func:`workspace_map` with the rows of the grid (values of x) shared among ``n_jobs``
+    processes (joblib), concatenated along x: the same map."""
+    from joblib import Parallel, delayed
+
+    x = np.asarray(x, float)
+    if n_jobs <= 1 or len(x) < 2:
+        return workspace_map(case, x, y, orientation, n_modes)
+    parts = [part for part in np.array_split(x, min(n_jobs * 4, len(x))) if part.size]
+    maps = Parallel(n_jobs=n_jobs)(delayed(workspace_map)(case, part, y, orientation, n_modes)
+                                   for part in parts)
+    return xr.concat(maps, dim="x", data_vars="minimal", coords="minimal",
+                     compat="override", combine_attrs="override")

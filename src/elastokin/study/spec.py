@@ -31,6 +31,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
 import yaml
 
 from ..errors import ConfigError, ConfigWarning, WorkspaceError
@@ -150,6 +151,7 @@ class Study:
     execution: dict = field(default_factory=lambda: dict(DEFAULT_EXECUTION))
     sensitivity: SobolSpec | None = None
     sensitivity_cases: tuple[str, ...] = ()
+    workspace: dict | None = None
     chunks: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def case_settings(self, name: str) -> dict:
@@ -285,7 +287,8 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
     """
     validate_against(config, study_schema(), "study configuration")
     config = copy.deepcopy(config)
-    known = {"base_case", "overrides", "sweeps", "claims", "report", "execution", "sensitivity"}
+    known = {"base_case", "overrides", "sweeps", "claims", "report", "execution", "sensitivity",
+             "workspace_map"}
     unknown = sorted(set(config) - known)
     if unknown:
         raise ConfigError(f"study configuration: unknown key {unknown[0]!r}; expected one of: "
@@ -372,11 +375,13 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
     if config.get("sensitivity"):
         sensitivity, sensitivity_cases = _sensitivity_cases(config["sensitivity"], base_settings,
                                                             cases, motions)
+    workspace = _workspace_settings(config.get("workspace_map"))
     execution = execution_settings(config.get("execution"))
     return Study(base_settings=base_settings, cases=cases, sweeps=sweeps, figures=figures,
                  claim_options=claims, report=report, config=config,
                  base_case_file=str(base_file), execution=execution,
                  sensitivity=sensitivity, sensitivity_cases=sensitivity_cases,
+                 workspace=workspace,
                  chunks=chunks_of(sweeps, cases, execution["chunk_size"]))
 
 
@@ -403,6 +408,24 @@ def _sensitivity_cases(config: dict, base_settings: dict, cases: dict, motions: 
         warnings.warn(f"sensitivity: {len(caught)} warnings over the sample's cases, e.g. "
                       f"{caught[0].message}", ConfigWarning, stacklevel=2)
     return spec, tuple(names)
+
+
+def _workspace_settings(spec) -> dict | None:
+    """The workspace map's grid: ``x``, ``y`` as ``{range: [low, high], n: points}`` (m) and
+    ``n_modes``; None without a map."""
+    if not spec:
+        return None
+    out = {"n_modes": int(spec.get("n_modes", 3))}
+    for axis in ("x", "y"):
+        entry = spec.get(axis) or {}
+        low, high = entry.get("range", [None, None])
+        n = entry.get("n", 21)
+        if not (isinstance(low, (int, float)) and isinstance(high, (int, float)) and low < high
+                and isinstance(n, int) and n >= 2):
+            raise ConfigError(f"workspace_map.{axis}: expected {{range: [low, high], n: points "
+                              f">= 2}} with low < high, got {entry!r}")
+        out[axis] = [float(v) for v in np.linspace(low, high, n)]
+    return out
 
 
 def _preflight(case, motions: set[str]) -> None:

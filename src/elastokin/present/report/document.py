@@ -16,6 +16,8 @@ from datetime import datetime, timezone
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from ...io.atomic import atomic_write
 from ...io.netcdf import read_dataset
 from ...io.tables import read_table
@@ -87,8 +89,34 @@ def sensitivity_context(sensitivity: dict | None) -> dict | None:
             "figure": png_data_uri(sensitivity["figure"]) if sensitivity.get("figure") else None}
 
 
+def workspace_context(workspace: dict | None) -> dict | None:
+    """The workspace chapter (plain data): the grid, what was masked and why, the weakest pose
+    (smallest translational stiffness) and the range of the first natural frequency."""
+    if not workspace:
+        return None
+    ds = workspace["dataset"]
+    ds = read_dataset(ds) if isinstance(ds, (str, os.PathLike)) else ds
+    mask = ds["mask"].values
+    reasons = ds.attrs.get("mask_reasons", "")
+    counts = {int(k): int((mask == k).sum()) for k in np.unique(mask)}
+    k_min = ds["min_translational_stiffness"]
+    weakest = k_min.where(np.isfinite(k_min)).argmin(dim=["x", "y"])
+    x, y = (float(ds[a].values[int(weakest[a])]) for a in ("x", "y"))
+    f1 = ds["natural_frequency"].sel(mode=1)
+    at = {"x": int(weakest["x"]), "y": int(weakest["y"])}
+    return {"n_poses": int(mask.size), "analysed": counts.get(0, 0), "counts": counts,
+            "reasons": reasons, "x_range": [float(ds.x.min()), float(ds.x.max())],
+            "y_range": [float(ds.y.min()), float(ds.y.max())],
+            "weakest": {"x": x, "y": y, "z": float(ds["z"].isel(at)),
+                        "stiffness": format_quantity(float(k_min.isel(at)), "N/m"),
+                        "f1": f"{float(f1.isel(at)):.1f} Hz"},
+            "f1_range": [f"{float(f1.min()):.1f}", f"{float(f1.max()):.1f}"],
+            "figure": png_data_uri(workspace["figure"]) if workspace.get("figure") else None}
+
+
 def build_context(meta: dict, base_case, table, claims: list[dict], figures: dict,
-                  validation: dict | None = None, sensitivity: dict | None = None) -> dict:
+                  validation: dict | None = None, sensitivity: dict | None = None,
+                  workspace: dict | None = None) -> dict:
     """Everything the template shows, as plain data (``validation``: see
     :func:`validation_context`)."""
     ds = read_dataset(base_case) if isinstance(base_case, (str, os.PathLike)) else base_case
@@ -142,6 +170,7 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
         "summary": {v: verdicts.count(v) for v in ("reproduced", "not reproduced", "not tested")},
         "validation": validation_context(validation),
         "sensitivity": sensitivity_context(sensitivity),
+        "workspace": workspace_context(workspace),
     }
 
 
@@ -173,7 +202,8 @@ def write_pdf(html: str, path) -> Path:
 
 def write_report(meta: dict, base_case, table, claims, figures: dict, html_path, pdf_path=None,
                  template=None, validation: dict | None = None,
-                 sensitivity: dict | None = None) -> dict[str, Path]:
+                 sensitivity: dict | None = None,
+                 workspace: dict | None = None) -> dict[str, Path]:
     """Write the report as HTML (and PDF).
 
     Parameters
@@ -197,7 +227,7 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
         claims = json.loads(Path(claims).read_text())
     claims = [c if isinstance(c, dict) else c.as_dict() for c in claims]
     html = render_html(build_context(meta, base_case, table, claims, figures, validation,
-                                     sensitivity), template)
+                                     sensitivity, workspace), template)
     out = {"html": atomic_write(Path(html_path), lambda tmp: Path(tmp).write_text(html))}
     if pdf_path is not None:
         out["pdf"] = write_pdf(html, pdf_path)

@@ -5,6 +5,13 @@ description: >
   (config/config.yaml, explained in config/README.md). Validated before any job runs; the
   cases of the sweeps are then validated against the case schema of the elastokin package.
 $defs:
+  grid_axis:
+    type: object
+    additionalProperties: false
+    required: [range]
+    properties:
+      range: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+      n: {type: integer, minimum: 2, default: 21}
   value:
     description: a swept value (a number, or a name that becomes part of a file name)
     oneOf:
@@ -136,6 +143,17 @@ properties:
       overrides:
         type: object
         description: dotted case keys changed for the cases of the sample only
+  workspace_map:
+    type: object
+    additionalProperties: false
+    description: >
+      a map of the structure over a grid of platform positions (x, y of B, m; its height from
+      the R-P-S constraint), at the base case's orientation, without time integration
+    required: [x, y]
+    properties:
+      x: {$ref: "#/$defs/grid_axis"}
+      y: {$ref: "#/$defs/grid_axis"}
+      n_modes: {type: integer, minimum: 1, default: 3}
   study:
     type: string
     description: >
