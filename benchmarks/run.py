@@ -242,6 +242,22 @@ def chunk_fixed_cost(n_cases: int = 6) -> float:
     return float(np.median(times))
 
 
+def workspace_map_time(n_side: int = 100, n_jobs: int = 2) -> dict:
+    """Wall time of a workspace map of n_side × n_side poses around the reference path on
+    ``n_jobs`` processes (joblib over the rows of the grid), s."""
+    from elastokin.solve.workspace import workspace_map_parallel
+
+    case = elastokin.load_case(REFERENCE)
+    x = np.linspace(0.80, 1.10, n_side)
+    y = np.linspace(-0.30, 0.00, n_side)
+    workspace_map_parallel(case, x[:4], y[:4], n_jobs=1)          # warm the kernels
+    start = time.perf_counter()
+    ds = workspace_map_parallel(case, x, y, n_jobs=n_jobs)
+    wall = time.perf_counter() - start
+    return {"poses": n_side * n_side, "analysed": int((ds.mask == 0).sum()), "wall_s": wall,
+            "n_jobs": n_jobs}
+
+
 def scaling_config(n_cases: int, store: str) -> dict:
     """A product sweep of about ``n_cases`` cases (platform masses × link radii) on the
     reference case, without figures."""
@@ -339,6 +355,7 @@ def main(argv=None) -> int:
     if args.scale_only:
         out = {"machine": machine(), **process_rate()}
         out["chunk_fixed_cost_s"] = chunk_fixed_cost()
+        out["workspace_map"] = workspace_map_time()
         out["scale"] = scaling_studies()
         scaling_figure(out["scale"], Path(args.json).with_name("scaling.png"))
         _print_scale(out)
@@ -367,6 +384,7 @@ def main(argv=None) -> int:
     out.update(process_rate())
     out["chunk_fixed_cost_s"] = chunk_fixed_cost()
     if args.scale:
+        out["workspace_map"] = workspace_map_time()
         out["scale"] = scaling_studies()
         scaling_figure(out["scale"], Path(args.json).with_name("scaling.png"))
     if args.study:
@@ -419,6 +437,10 @@ def main(argv=None) -> int:
 
 
 def _print_scale(out: dict) -> None:
+    if "workspace_map" in out:
+        w = out["workspace_map"]
+        print(f"workspace map: {w['poses']} poses ({w['analysed']} analysed) in "
+              f"{w['wall_s']:.1f} s on {w['n_jobs']} processes (target <= 60 s)")
     if "process_marginal_steps_per_s" in out:
         print(f"whole process: {out['process_1s_path_s']:.2f} s (1 s path), "
               f"{out['process_6s_path_s']:.2f} s (6 s path): marginal "
