@@ -33,7 +33,7 @@ LAYERS = {
     "elastokin.solve": 4,
     "elastokin.study": 5, "elastokin.validation": 5,
     "elastokin.present": 6,
-    "elastokin.pipeline": 7, "elastokin.cli": 7,
+    "elastokin.pipeline": 7, "elastokin.cli": 7, "elastokin.__main__": 7,
 }
 # Beyond the order: siblings that must not know each other, and what the figures and the report
 # must not reach (they read datasets and tables, never the solver's internals).

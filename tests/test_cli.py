@@ -79,3 +79,9 @@ def read_dataset_of(tmp_path):
     out = tmp_path / "steel.nc"
     assert main(["run", str(REFERENCE), "-o", str(out), *SHORT]) == 0
     return read_dataset(out)
+
+
+def test_python_dash_m_elastokin_is_the_command_line():
+    proc = subprocess.run([sys.executable, "-m", "elastokin", "--version"], capture_output=True,
+                          text=True, check=False)
+    assert proc.returncode == 0 and proc.stdout.strip() == "elastokin 0.1.0"
