@@ -79,8 +79,10 @@ sweeps:
 # Global sensitivity (Sobol indices, SALib): uniform ranges around the reference case; Saltelli's
 # sample is base_samples x (parameters + 2) cases (here 16 x 8 = 128), which store their
 # indicators only. The links' Young's modulus and density are varied on a copy of the paper's
-# steel (its G stays 70 GPa); the damping ratio sets both Rayleigh ratios. Raise base_samples
-# (a power of 2) for tighter confidence intervals: they shrink as 1/sqrt(N).
+# steel (its G stays 70 GPa); the damping ratio sets both Rayleigh ratios. N = 16 shows the
+# ranking, not converged indices (intervals about +-0.4): raise base_samples (a power of 2) for
+# tighter ones, they shrink as 1/sqrt(N). Measured: the link radius's total index settles from
+# N = 64 (512 cases); at N = 128 (1,024 cases, 6 min on 2 cores) it is 0.78-0.89 +- 0.16.
 sensitivity:
   base_samples: 16
   overrides:
