@@ -14,13 +14,12 @@ from test_trajectory import FD_TOL, d1, d2
 from elastokin.errors import ConfigError, WorkspaceError
 from elastokin.model.kinematics import (
     LimbKinematics,
-    WorkspaceReport,
-    check_workspace,
     condition_number,
     inverse_kinematics,
     rps_constraint_residual,
     wrench_matrix,
 )
+from elastokin.model.limits import WorkspaceReport, check_workspace
 from elastokin.model.trajectory import _pose_history, circle
 
 # Reference geometry G1 (docs/reference-geometry.md), built from its formula.

@@ -22,7 +22,7 @@ from joblib import Parallel, delayed
 from .io.netcdf import write_dataset
 from .io.tables import write_table
 from .model.config import build_case
-from .solve.run import run
+from .solve.run import run, summary
 from .study.claims import evaluate_claims, write_claims
 from .study.indicators import case_indicators, indicator_table
 from .study.spec import BASE, build_study, load_study, study_meta
@@ -92,8 +92,7 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
         try:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
-                case = build_case(case_settings)
-                ds = run(case)
+                ds = run(build_case(case_settings))
         except ElastokinError as exc:
             log(f"elastokin: error: {name}: {exc}")
             failed.append(exc)
@@ -102,10 +101,7 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
             if message not in said:        # a warning that every case shares, said once
                 said.add(message)
                 log(f"elastokin: warning: {message}")
-        summary = (f"{case.name}: {ds.sizes['time'] - 1} steps, {ds.attrs['n_dof']} DOF, "
-                   f"{time.perf_counter() - start:.2f} s; max |displacement error| "
-                   f"{float(ds.displacement_error_magnitude.max()) * 1e6:.3f} um, max "
-                   f"equivalent stress {float(ds.peak_equivalent_stress.max()) / 1e6:.3f} MPa")
+        line = summary(ds, time.perf_counter() - start)
         if reduce:
             ds = case_indicators(ds)
         written.append(write_dataset(ds, output))
@@ -113,7 +109,7 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
             for old in Path(cache).glob(f"{name}.*.nc"):
                 old.unlink(missing_ok=True)
             _link(output, _cached(Path(cache), name, key))
-        log(f"{summary} -> {output}{' (indicators)' if reduce else ''}")
+        log(f"{line} -> {output}{' (indicators)' if reduce else ''}")
     if failed:
         raise failed[0]
     return written

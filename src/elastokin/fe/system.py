@@ -10,6 +10,9 @@ and returns them as block-arrow matrices; :class:`KedStep` is what
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from functools import cached_property
+
 import numpy as np
 
 from . import elements
@@ -19,6 +22,30 @@ from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory
 #: Link vectors up to this size are multiplied by the dense reference matrices in the products
 #: batched over all instants, longer ones by their sparse form.
 _DENSE_PRODUCT_LIMIT = 160
+
+
+@dataclass(frozen=True, eq=False)
+class KernelArrays:
+    """What the compiled kernels read of a :class:`SystemAssembler`: the length powers
+    (n_t, n_l, P) and ``is_mass`` (P,) that weight the power ``stack``, the free-block size
+    ``n_f`` and half-bandwidth ``w``, the tip ``transfer`` (n_t, n_l, 3, 6), the
+    ``platform_mass`` (n_t, 6, 6), the scale vectors ``t``, ``s`` (n_t, n_l, N), and the link's
+    kernel ``order``, ``M_band``, ``K_band``, ``free`` and ``tip`` positions."""
+
+    length_powers: np.ndarray
+    is_mass: np.ndarray
+    stack: np.ndarray
+    n_f: int
+    w: int
+    transfer: np.ndarray
+    platform_mass: np.ndarray
+    t: np.ndarray
+    s: np.ndarray
+    order: np.ndarray
+    M_band: np.ndarray
+    K_band: np.ndarray
+    free: np.ndarray
+    tip: np.ndarray
 
 
 class SystemAssembler:
@@ -45,21 +72,19 @@ class SystemAssembler:
         n_l = self.structure.element_length.shape[1]
         return 6 + n_l * self.link.free.size
 
-    def kernel_arrays(self) -> dict:
-        """The arrays the compiled whole-trajectory kernels read (:mod:`elastokin.solve.compiled`),
-        contiguous: length powers (n_t, n_l, P), ``is_mass`` (P,), the power ``stack``, the
-        free-block size ``n_f`` and half-bandwidth ``w``, tip ``transfer`` (n_t, n_l, 3, 6),
-        ``platform_mass`` (n_t, 6, 6), scale vectors ``t``, ``s`` (n_t, n_l, N) and the link's
-        kernel ``order``, ``M_band``, ``K_band``, ``free`` and ``tip`` positions."""
+    @cached_property
+    def kernel_arrays(self) -> KernelArrays:
+        """The arrays that the compiled whole-trajectory kernels read
+        (:mod:`elastokin.solve.compiled`), contiguous, gathered once per assembler."""
         tables = self._tables
         c = np.ascontiguousarray
-        return {"length_powers": c(self._length_powers, dtype=float),
-                "is_mass": c(tables.is_mass, dtype=float), "stack": c(tables.stack, dtype=float),
-                "n_f": int(self.link.free.size), "w": int(tables.w),
-                "transfer": self._transfer, "platform_mass": self._platform_mass,
-                "t": c(self._t, dtype=float), "s": c(self._s, dtype=float),
-                "order": tables.order, "M_band": tables.M_band, "K_band": tables.K_band,
-                "free": tables.free_position, "tip": tables.tip_position}
+        return KernelArrays(
+            length_powers=c(self._length_powers, dtype=float),
+            is_mass=c(tables.is_mass, dtype=float), stack=c(tables.stack, dtype=float),
+            n_f=int(self.link.free.size), w=int(tables.w), transfer=self._transfer,
+            platform_mass=self._platform_mass, t=c(self._t, dtype=float),
+            s=c(self._s, dtype=float), order=tables.order, M_band=tables.M_band,
+            K_band=tables.K_band, free=tables.free_position, tip=tables.tip_position)
 
     def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""

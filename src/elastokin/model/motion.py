@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConfigError
-from . import kinematics, trajectory
+from . import kinematics, limits, trajectory
 from .config import Case
 
 
@@ -34,7 +34,7 @@ def limb_kinematics(case: Case, poses):
     the workspace (stroke, RPS plane, singularity)."""
     mech = case.mechanism
     kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
-    report = kinematics.check_workspace(
+    report = limits.check_workspace(
         kin, min_length=mech.min_length, max_length=mech.max_length,
         rps_limbs=mech.revolute_limbs, plane_tolerance=mech.plane_tolerance,
         max_condition_number=mech.max_condition_number, limb_names=mech.limb_names,

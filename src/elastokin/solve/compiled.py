@@ -21,8 +21,6 @@ are kept).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..errors import SingularConfigurationError
@@ -169,6 +167,7 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
     CV = np.empty(n)
     tmp = np.empty(n)
     terms = np.zeros((n_t, 6))
+    norms = np.empty(4)
     for k in range(n_t):
         T = transfer[k]
         M0 = platform_mass[k]
@@ -204,7 +203,7 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
                                      + _platform_quadratic(M0, V[k + 1])
                                      + _quadratic(s[k], order, K_band, free, tip, T, U[k + 1], z))
         r2 = 0.0
-        norms = np.zeros(4)
+        norms[:] = 0.0
         for i in range(n):
             q = loads[k, i]
             r = MA[i] + CV[i] + KU[i] - q
@@ -216,30 +215,6 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
         scale = max(np.sqrt(norms.max()), np.finfo(np.float64).tiny)
         terms[k, 5] = np.sqrt(r2) / scale
     return terms
-
-
-@dataclass(frozen=True)
-class _Arrays:
-    """The arrays of a :class:`~elastokin.fe.system.SystemAssembler` that the kernels read."""
-
-    length_powers: np.ndarray
-    is_mass: np.ndarray
-    stack: np.ndarray
-    n_f: int
-    w: int
-    transfer: np.ndarray
-    platform_mass: np.ndarray
-    t: np.ndarray
-    s: np.ndarray
-    order: np.ndarray
-    M_band: np.ndarray
-    K_band: np.ndarray
-    free: np.ndarray
-    tip: np.ndarray
-
-
-def _arrays(asm: SystemAssembler) -> _Arrays:
-    return _Arrays(**asm.kernel_arrays())
 
 
 def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0, v0, a0, *,
@@ -271,7 +246,7 @@ def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0,
     SingularConfigurationError
         K̂ is not positive definite at some step.
     """
-    arr = _arrays(asm)
+    arr = asm.kernel_arrays
     n_t, n = loads.shape
     c = np.array([1 / (beta * dt**2), gamma / (beta * dt), 1 / (beta * dt),
                   1 / (2 * beta) - 1, gamma / beta - 1, dt * (gamma / (2 * beta) - 1),
@@ -302,7 +277,7 @@ def energy_balance_trajectory(asm: SystemAssembler, history: NewmarkResult, load
                               damping: Rayleigh | None = None) -> EnergyBalance:
     """:func:`elastokin.solve.newmark.energy_balance` of a history of ``asm``, from one compiled
     pass (:func:`energy_terms`); equal to it to round-off."""
-    arr = _arrays(asm)
+    arr = asm.kernel_arrays
     U, V, A = history.displacement, history.velocity, history.acceleration
     ray_a, ray_b = (0.0, 0.0) if damping is None else (float(damping.a), float(damping.b))
     terms = energy_terms(U, V, A, np.ascontiguousarray(loads, dtype=float), arr.t, arr.s,

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import xarray as xr
 
 from ..io.netcdf import write_dataset
-from ..model.config import Case, build_case, load_case
+from ..model.config import Case, load_case
 from .case import simulate
 from .dataset import to_dataset
 
@@ -27,15 +26,9 @@ def run(case: Case | str | Path, output: str | Path | None = None, progress=None
     return ds
 
 
-def run_case(settings: dict, output: str | Path) -> Path:
-    """Simulate one case given its settings (plain data) and write its dataset to ``output``;
-    print a one-line summary (a workflow job's log)."""
-    start = time.perf_counter()
-    case = build_case(settings)
-    ds = run(case, output)
-    print(f"{case.name}: {ds.sizes['time'] - 1} steps, {ds.attrs['n_dof']} DOF, "
-          f"{time.perf_counter() - start:.2f} s; max |displacement error| "
-          f"{float(abs(ds.displacement_error.isel(component=slice(0, 3))).max()) * 1e6:.3f} um, "
-          f"max equivalent stress {float(ds.peak_equivalent_stress.max()) / 1e6:.3f} MPa -> "
-          f"{output}")
-    return Path(output)
+def summary(ds: xr.Dataset, seconds: float) -> str:
+    """One line about a simulated case's dataset, for a job's log."""
+    return (f"{ds.attrs['case']}: {ds.sizes['time'] - 1} steps, {ds.attrs['n_dof']} DOF, "
+            f"{seconds:.2f} s; max |displacement error| "
+            f"{float(ds.displacement_error_magnitude.max()) * 1e6:.3f} um, max equivalent "
+            f"stress {float(ds.peak_equivalent_stress.max()) / 1e6:.3f} MPa")

@@ -21,12 +21,14 @@ A pose outside the stroke, off an R-P-S plane or too ill-conditioned is masked w
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import xarray as xr
 
-from ..model import kinematics
+from ..model import kinematics, limits
 from ..model.config import Case
-from ..model.trajectory import _pose_history
+from ..model.trajectory import constant_pose, rotation_matrix
 from ..quantities import COMPONENTS
 from .case import build_assembler, frequencies_at
 from .stress import equivalent_stress
@@ -45,41 +47,36 @@ def grid_poses(case: Case, x, y, orientation=None):
         orientation = p.get("orientation", p.get("start_orientation", (0.0, 0.0, 0.0)))
     X, Y = np.meshgrid(np.asarray(x, float), np.asarray(y, float), indexing="ij")
     n = X.size
-    angles = np.broadcast_to(np.asarray(orientation, float), (n, 3)).copy()
-    still = np.zeros((n, 3))
-    poses = _pose_history(np.arange(n, dtype=float), np.zeros((n, 3)), still, still, angles,
-                          still, still)
     position = np.stack([X.ravel(), Y.ravel(), np.zeros(n)], axis=1)
     if mech.revolute_limbs:
         k, axis = next(iter(mech.revolute_limbs.items()))
         axis = np.asarray(axis, float)
         if abs(axis[2]) < 1e-9:
-            raise ValueError("workspace maps solve B's height from an R-P-S plane with a "
-                             "revolute axis that is not horizontal in z; this one is")
-        arm = poses.rotation @ mech.platform_points[k]
-        base = mech.base_points[k]
-        position[:, 2] = (axis @ base - arm @ axis - axis[0] * position[:, 0]
+            raise ValueError(f"workspace maps solve B's height from the plane of an R-P-S "
+                             f"limb: expected a revolute axis with a z component, got {axis}")
+        # n·(p + R b_k − A_k) = 0 solved for B's z, the same orientation at every pose
+        arm = rotation_matrix(orientation) @ mech.platform_points[k]
+        position[:, 2] = (axis @ (mech.base_points[k] - arm) - axis[0] * position[:, 0]
                           - axis[1] * position[:, 1]) / axis[2]
-    poses = _pose_history(poses.time, position, still, still, angles, still, still)
+    poses = constant_pose(np.zeros(n), (0.0, 0.0, 0.0), orientation)
+    poses = replace(poses, time=np.arange(n, dtype=float), position=position)
     return poses, position[:, 2].reshape(X.shape)
 
 
-def _masks(case: Case, poses, kin) -> np.ndarray:
+def _masks(case: Case, kin) -> tuple[np.ndarray, np.ndarray]:
+    """Per pose: the index into :data:`MASK_REASONS` (the first limit violated, in the order
+    of :func:`~elastokin.model.limits.check_workspace`) and the condition number."""
     mech = case.mechanism
-    reason = np.zeros(len(poses.time), dtype=int)
-    outside = ((kin.length < mech.min_length) | (kin.length > mech.max_length)).any(axis=1)
-    off = np.zeros_like(outside)
-    for k, axis in mech.revolute_limbs.items():
-        residual = kinematics.rps_constraint_residual(kin, mech.base_points, k, axis)
-        off |= np.abs(residual) > mech.plane_tolerance
-    axes = mech.revolute_limbs
-    W = kinematics.wrench_matrix(kin, list(axes), list(axes.values()),
-                                 characteristic_length=mech.wrench_length_scale)
-    cond = kinematics.condition_number(W)
-    reason[cond > mech.max_condition_number] = 3
-    reason[off] = 2
-    reason[outside] = 1
-    return reason, cond
+    found = limits.workspace_violations(
+        kin, min_length=mech.min_length, max_length=mech.max_length,
+        rps_limbs=mech.revolute_limbs, plane_tolerance=mech.plane_tolerance,
+        max_condition_number=mech.max_condition_number,
+        characteristic_length=mech.wrench_length_scale)
+    reason = np.zeros(len(kin.time), dtype=int)
+    reason[found.near_singular] = 3
+    reason[found.off_plane.any(axis=1)] = 2
+    reason[found.outside_stroke.any(axis=1)] = 1
+    return reason, found.condition_number
 
 
 def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Dataset:
@@ -97,7 +94,7 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
     mech = case.mechanism
     poses, z = grid_poses(case, x, y, orientation)
     kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
-    reason, cond = _masks(case, poses, kin)
+    reason, cond = _masks(case, kin)
     n = len(poses.time)
     disp = np.full((n, 6), np.nan)
     stiff = np.full((n, 6, 6), np.nan)
@@ -106,9 +103,7 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
     stress = np.full(n, np.nan)
     ok = np.flatnonzero(reason == 0)
     if ok.size:
-        sub = _pose_history(poses.time[ok], poses.position[ok], poses.velocity[ok],
-                            poses.acceleration[ok], poses.angles[ok], poses.velocity[ok],
-                            poses.velocity[ok])
+        sub = poses.at(ok)
         sub_kin = kinematics.inverse_kinematics(sub, mech.base_points, mech.platform_points)
         asm = build_assembler(case, sub, sub_kin)
         loads = asm.loads()

@@ -3,30 +3,15 @@ histories or their indicators only."""
 
 from __future__ import annotations
 
-from ..errors import ConfigError
-
 DEFAULT_EXECUTION = {"chunk_size": 16, "store": "full"}
 """How the cases run: ``chunk_size`` cases a job, ``store`` ``full`` histories or
 ``indicators`` only (the schema's defaults)."""
 
 
-def execution_settings(spec) -> dict:
-    """The ``execution`` settings of a study with their defaults, validated."""
-    spec = {} if spec is None else spec
-    if not isinstance(spec, dict):
-        raise ConfigError(f"execution: expected a mapping with chunk_size and store, got {spec!r}")
-    unknown = sorted(set(spec) - set(DEFAULT_EXECUTION))
-    if unknown:
-        raise ConfigError(f"execution: unknown key {unknown[0]!r}; expected one of: "
-                          f"{', '.join(DEFAULT_EXECUTION)}")
-    out = {**DEFAULT_EXECUTION, **spec}
-    size = out["chunk_size"]
-    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
-        raise ConfigError(f"execution.chunk_size: expected an integer >= 1, got {size!r}")
-    if out["store"] not in ("full", "indicators"):
-        raise ConfigError(f"execution.store: expected 'full' or 'indicators', got "
-                          f"{out['store']!r}")
-    return out
+def execution_settings(spec: dict | None) -> dict:
+    """The ``execution`` settings of a study with their defaults (the study schema has checked
+    the keys, the types and the ranges)."""
+    return {**DEFAULT_EXECUTION, **(spec or {})}
 
 
 def chunks_of(sweeps: dict, cases, size: int) -> dict[str, tuple[str, ...]]:

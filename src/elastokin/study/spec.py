@@ -349,10 +349,7 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
                                   "; use values that differ in 6 significant digits")
             if name not in cases:
                 settings["name"] = name
-                try:
-                    _preflight(build_case(settings), motions)
-                except (ConfigError, WorkspaceError) as exc:
-                    raise ConfigError(f"sweeps.{sweep_name}: case {name!r}: {exc}") from None
+                _checked(settings, motions, f"sweeps.{sweep_name}")
                 cases[name] = change_list
             names.append(name)
         sweeps[sweep_name] = sweep = Sweep(name=sweep_name, mode=mode, parameters=params,
@@ -398,10 +395,7 @@ def _sensitivity_cases(config: dict, base_settings: dict, cases: dict, motions: 
             change_list = (*common, *(_override(key, v) for key, v in point.items()))
             settings = apply_overrides(base_settings, change_list)
             settings["name"] = name
-            try:
-                _preflight(build_case(settings), motions)
-            except (ConfigError, WorkspaceError) as exc:
-                raise ConfigError(f"sensitivity: case {name!r}: {exc}") from None
+            _checked(settings, motions, "sensitivity")
             cases[name] = change_list
             names.append(name)
     if caught:
@@ -411,21 +405,27 @@ def _sensitivity_cases(config: dict, base_settings: dict, cases: dict, motions: 
 
 
 def _workspace_settings(spec) -> dict | None:
-    """The workspace map's grid: ``x``, ``y`` as ``{range: [low, high], n: points}`` (m) and
-    ``n_modes``; None without a map."""
+    """The workspace map's grid: the points of ``x`` and ``y`` (m) and ``n_modes``; None
+    without a map (the study schema has checked the keys and types)."""
     if not spec:
         return None
     out = {"n_modes": int(spec.get("n_modes", 3))}
     for axis in ("x", "y"):
-        entry = spec.get(axis) or {}
-        low, high = entry.get("range", [None, None])
-        n = entry.get("n", 21)
-        if not (isinstance(low, (int, float)) and isinstance(high, (int, float)) and low < high
-                and isinstance(n, int) and n >= 2):
-            raise ConfigError(f"workspace_map.{axis}: expected {{range: [low, high], n: points "
-                              f">= 2}} with low < high, got {entry!r}")
-        out[axis] = [float(v) for v in np.linspace(low, high, n)]
+        low, high = spec[axis]["range"]
+        if not low < high:
+            raise ConfigError(f"workspace_map.{axis}.range: expected [low, high] with "
+                              f"low < high, got {[low, high]!r}")
+        out[axis] = [float(v) for v in np.linspace(low, high, spec[axis].get("n", 21))]
     return out
+
+
+def _checked(settings: dict, motions: set[str], where: str) -> None:
+    """Build a case of the study and check its motion (:func:`_preflight`); any error is one
+    line naming ``where`` and the case."""
+    try:
+        _preflight(build_case(settings), motions)
+    except (ConfigError, WorkspaceError) as exc:
+        raise ConfigError(f"{where}: case {settings['name']!r}: {exc}") from None
 
 
 def _preflight(case, motions: set[str]) -> None:
