@@ -104,6 +104,25 @@ workspace_map:
   y: {range: [-0.30, 0.00], n: 41}     # m
   n_modes: 3
 
+# Design optimisation (pymoo): the links' radius and material that trade link mass against the
+# platform's peak displacement error along the path (NSGA-II survival), with the peak stress
+# below the material's allowable stress over a safety factor and the lowest first natural
+# frequency above a limit. Every design is a case of the whole path (population x generations
+# designs at most); the knee of the front is computed as a full case. The allowable stresses
+# are assumed yield strengths, not the paper's (it gives none): S235 structural steel, 6061-T6
+# aluminium, annealed copper.
+optimisation:
+  variables:
+    section.radius: {range: [0.008, 0.030], name: link_radius, units: m, long_name: link radius}
+    materials.links: {choices: [steel, aluminium, copper], name: link_material, long_name: link material}
+  objectives: [link_mass, peak_displacement_error]
+  constraints:
+    allowable_stress: {steel: 2.35e+8, aluminium: 2.76e+8, copper: 7.0e+7}   # Pa
+    safety_factor: 2.0
+    min_first_frequency: 40.0   # Hz
+  population: 12
+  generations: 6
+
 # Thresholds of the tests of the paper's claims (fractions; the report states them).
 claims:
   flat_tolerance: 0.01      # a trend is flat when its fitted change over the sweep < 1 % of the mean

@@ -132,6 +132,84 @@ def sensitivity_outputs(datasets, spec) -> np.ndarray:
                       spec.outputs)
 
 
+def design_outputs(settings: list[dict]) -> np.ndarray:
+    """The outputs (n, len(EVALUATED)) of designs given as case settings: each case simulated
+    in this process and reduced to its indicators
+    (:data:`elastokin.study.optimisation.EVALUATED`)."""
+    from .study.optimisation import EVALUATED
+    from .study.sensitivity import outputs_of
+
+    tables = []
+    for k, case_settings in enumerate(settings):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")   # said by the study's checks, not per design
+            ds = case_indicators(run(build_case(case_settings)))
+        tables.append(indicator_table(ds, "optimisation").assign(case=str(k)))
+    return outputs_of(pd.concat(tables, ignore_index=True), [str(k) for k in range(len(tables))],
+                      EVALUATED)
+
+
+def run_optimisation(spec, base_settings: dict, n_jobs: int = 1, log=None):
+    """The optimisation of :mod:`elastokin.study.optimisation` with the solver as its model:
+    each generation's new designs simulated ``n_jobs`` at a time (joblib processes)."""
+    from .study.optimisation import design_settings, optimise
+
+    def evaluate(designs: list[dict]) -> np.ndarray:
+        settings = [design_settings(spec, base_settings, d, f"design-{k}")
+                    for k, d in enumerate(designs)]
+        parts = [settings[k::n_jobs] for k in range(n_jobs) if settings[k::n_jobs]]
+        results = Parallel(n_jobs=len(parts))(delayed(design_outputs)(p) for p in parts)
+        out = np.empty((len(settings), results[0].shape[1]))
+        for k, values in enumerate(results):
+            out[k::n_jobs] = values
+        return out
+
+    return optimise(spec, base_settings, evaluate, log=log)
+
+
+def write_chosen(ds, path) -> str:
+    """Write the chosen design of an optimisation dataset (:func:`run_optimisation`) as YAML:
+    ``design`` ({dotted key: value}, null when no design is feasible) and its outputs; return a
+    line about it."""
+    import yaml
+
+    from .io.atomic import atomic_write
+    from .study.optimisation import chosen_design
+
+    design = chosen_design(ds)
+    k = int(ds.attrs["chosen_design"])
+    outputs = ({} if design is None else
+               {name: float(ds[name].values[k]) for name in (
+                   "link_mass", "peak_displacement_error", "peak_stress",
+                   "lowest_first_frequency")})
+    text = yaml.safe_dump({"design": design, "outputs": outputs}, sort_keys=False)
+    atomic_write(Path(path), lambda tmp: Path(tmp).write_text(text))
+    if design is None:
+        return f"no feasible design among {ds.sizes['design']} -> {path}"
+    return (f"chosen design {design}: {outputs['link_mass']:.3f} kg, peak error "
+            f"{outputs['peak_displacement_error'] * 1e6:.2f} um -> {path}")
+
+
+def run_chosen(spec, base_settings: dict, chosen, output) -> Path:
+    """The chosen design of an optimisation (its YAML, :func:`write_chosen`) as a full case
+    named ``optimum``, written to ``output``.
+
+    Raises
+    ------
+    ElastokinError
+        When no design was feasible (nothing to compute).
+    """
+    from .errors import ElastokinError
+    from .model.settings import read_settings
+    from .study.optimisation import design_settings
+
+    design = (read_settings(chosen) or {}).get("design")
+    if not design:
+        raise ElastokinError(f"{chosen}: no design of the optimisation satisfies its "
+                             "constraints; relax optimisation.constraints or widen the ranges")
+    return run_chunk([design_settings(spec, base_settings, design, "optimum")], [output])[0]
+
+
 def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs: int = 1, *,
               config_dir: str | Path | None = None, figures: bool = True, report: bool = True,
               overwrite: bool = False) -> dict[str, Any]:

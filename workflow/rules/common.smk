@@ -15,6 +15,8 @@ from elastokin.study import spec as ek
 from elastokin.study.sensitivity import spec_as_dict
 from elastokin.present.sensitivity_figures import SENSITIVITY_CAPTION
 from elastokin.present.workspace_figures import WORKSPACE_CAPTION
+from elastokin.present.optimisation_figures import OPTIMISATION_CAPTION
+from elastokin.study.optimisation import spec_as_dict as optimisation_spec_as_dict
 
 
 def study_config_dir():
@@ -123,6 +125,18 @@ WORKSPACE_TARGETS = (
 )
 
 
+OPTIMISATION_TARGETS = (
+    [
+        "results/optimisation/designs.nc",
+        "results/optimisation/optimum.nc",
+        "results/figures/optimisation.png",
+        "results/figures/optimisation.svg",
+    ]
+    if STUDY.optimisation is not None
+    else []
+)
+
+
 def all_targets():
     """Everything `snakemake` builds by default: every case, sweep, table, figure, the
     validation datasets and figures (VALIDATION_TARGETS, validation.smk), the report."""
@@ -137,6 +151,7 @@ def all_targets():
         *VALIDATION_TARGETS,
         *SENSITIVITY_TARGETS,
         *WORKSPACE_TARGETS,
+        *OPTIMISATION_TARGETS,
         "results/report/report.html",
         "results/report/report.pdf",
     ]

@@ -18,6 +18,12 @@ with logged(smk.log[0]):
     workspace = None
     if smk.input.workspace:
         workspace = {"dataset": smk.input.workspace[0], "figure": smk.input.workspace_figure[0]}
+    optimisation = None
+    if smk.input.optimisation:
+        optimisation = {"dataset": smk.input.optimisation[0],
+                        "optimum": smk.input.optimisation[1],
+                        "figure": smk.input.optimisation_figure[0]}
     write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
                  figures, smk.output.html, smk.output.pdf, validation=validation,
-                 sensitivity=sensitivity, workspace=workspace)
+                 sensitivity=sensitivity, workspace=workspace,
+                 optimisation=optimisation)

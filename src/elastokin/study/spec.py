@@ -42,6 +42,7 @@ from ..model.settings import apply_overrides, read_settings
 from .execution import DEFAULT_EXECUTION, chunks_of, execution_settings
 from .figures import Figure, figure_spec
 from .names import BASE, _get, _override, case_name, format_value
+from .optimisation import OptimisationSpec, corner_designs, design_settings, optimisation_spec
 from .sensitivity import SobolSpec, points, sample, sobol_spec
 
 DEFAULT_CLAIM_OPTIONS = {
@@ -152,6 +153,7 @@ class Study:
     sensitivity: SobolSpec | None = None
     sensitivity_cases: tuple[str, ...] = ()
     workspace: dict | None = None
+    optimisation: OptimisationSpec | None = None
     chunks: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def case_settings(self, name: str) -> dict:
@@ -288,7 +290,7 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
     validate_against(config, study_schema(), "study configuration")
     config = copy.deepcopy(config)
     known = {"base_case", "overrides", "sweeps", "claims", "report", "execution", "sensitivity",
-             "workspace_map"}
+             "workspace_map", "optimisation"}
     unknown = sorted(set(config) - known)
     if unknown:
         raise ConfigError(f"study configuration: unknown key {unknown[0]!r}; expected one of: "
@@ -373,12 +375,18 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
         sensitivity, sensitivity_cases = _sensitivity_cases(config["sensitivity"], base_settings,
                                                             cases, motions)
     workspace = _workspace_settings(config.get("workspace_map"))
+    optimisation = None
+    if config.get("optimisation"):
+        optimisation = optimisation_spec(config["optimisation"], base_settings)
+        for k, design in enumerate(corner_designs(optimisation)):   # the extremes must build
+            _checked(design_settings(optimisation, base_settings, design, f"design-{k}"),
+                     motions, "optimisation")
     execution = execution_settings(config.get("execution"))
     return Study(base_settings=base_settings, cases=cases, sweeps=sweeps, figures=figures,
                  claim_options=claims, report=report, config=config,
                  base_case_file=str(base_file), execution=execution,
                  sensitivity=sensitivity, sensitivity_cases=sensitivity_cases,
-                 workspace=workspace,
+                 workspace=workspace, optimisation=optimisation,
                  chunks=chunks_of(sweeps, cases, execution["chunk_size"]))
 
 

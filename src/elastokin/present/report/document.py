@@ -114,9 +114,62 @@ def workspace_context(workspace: dict | None) -> dict | None:
             "figure": png_data_uri(workspace["figure"]) if workspace.get("figure") else None}
 
 
+def optimisation_context(optimisation: dict | None, base_case=None) -> dict | None:
+    """The optimisation chapter (plain data): the problem, how many designs were evaluated
+    and feasible, the Pareto front (at most 12 rows, evenly spread), the chosen design and its
+    full case against the base case; None without an optimisation."""
+    if not optimisation:
+        return None
+    ds = optimisation["dataset"]
+    ds = read_dataset(ds) if isinstance(ds, (str, os.PathLike)) else ds
+    variables = [{"name": name, "key": da.attrs["dotted_key"],
+                  "domain": (", ".join(sorted({str(v) for v in da.values}))
+                             if da.dtype.kind in "US" else
+                             f"{fmt(float(da.values.min()))} – {fmt(float(da.values.max()))} "
+                             f"{da.attrs.get('units', '')}")}
+                 for name, da in ds.data_vars.items() if "dotted_key" in da.attrs]
+    names = [v["name"] for v in variables]
+
+    def row(k: int) -> dict:
+        return {"variables": [str(ds[n].values[k]) if ds[n].dtype.kind in "US"
+                              else format_quantity(float(ds[n].values[k]),
+                                                   ds[n].attrs.get("units", ""))
+                              for n in names],
+                "mass": f"{float(ds['link_mass'].values[k]):.2f} kg",
+                "error": format_quantity(float(ds["peak_displacement_error"].values[k]), "m"),
+                "stress": format_quantity(float(ds["peak_stress"].values[k]), "Pa"),
+                "allowable": format_quantity(float(ds["allowable_stress"].values[k]), "Pa"),
+                "f1": f"{float(ds['lowest_first_frequency'].values[k]):.1f} Hz"}
+
+    front = np.flatnonzero(ds["pareto"].values == 1)
+    front = front[np.argsort(ds["link_mass"].values[front])]
+    shown = front[np.unique(np.linspace(0, len(front) - 1, min(len(front), 12)).round()
+                            .astype(int))] if len(front) else front
+    k = int(ds.attrs["chosen_design"])
+    out = {"variables": variables, "objectives": ds.attrs["objectives"].split(),
+           "n_designs": int(ds.sizes["design"]), "n_feasible": int(ds["feasible"].sum()),
+           "n_front": len(front), "method": ds.attrs.get("method", ""),
+           "population": int(ds.attrs["population"]), "generations": int(ds.attrs["generations"]),
+           "safety_factor": float(ds.attrs["safety_factor"]),
+           "min_first_frequency": float(ds.attrs["min_first_frequency"]),
+           "columns": names, "front": [row(int(i)) for i in shown],
+           "chosen": row(k) if k >= 0 else None, "compare": None,
+           "figure": png_data_uri(optimisation["figure"]) if optimisation.get("figure") else None}
+    if k >= 0 and optimisation.get("optimum") is not None and base_case is not None:
+        cases = [read_dataset(c) if isinstance(c, (str, os.PathLike)) else c
+                 for c in (base_case, optimisation["optimum"])]
+        out["compare"] = [{
+            "label": label,
+            "error": format_quantity(float(c["displacement_error_magnitude"].max()), "m"),
+            "stress": format_quantity(float(c["peak_equivalent_stress"].max()), "Pa"),
+            "f1": f"{float(c['natural_frequency'].isel(mode=0).min()):.1f} Hz"}
+            for label, c in zip(("base case", "chosen design (full case)"), cases)]
+    return out
+
+
 def build_context(meta: dict, base_case, table, claims: list[dict], figures: dict,
                   validation: dict | None = None, sensitivity: dict | None = None,
-                  workspace: dict | None = None) -> dict:
+                  workspace: dict | None = None, optimisation: dict | None = None) -> dict:
     """Everything the template shows, as plain data (``validation``: see
     :func:`validation_context`)."""
     ds = read_dataset(base_case) if isinstance(base_case, (str, os.PathLike)) else base_case
@@ -171,6 +224,7 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
         "validation": validation_context(validation),
         "sensitivity": sensitivity_context(sensitivity),
         "workspace": workspace_context(workspace),
+        "optimisation": optimisation_context(optimisation, ds),
     }
 
 
@@ -203,7 +257,8 @@ def write_pdf(html: str, path) -> Path:
 def write_report(meta: dict, base_case, table, claims, figures: dict, html_path, pdf_path=None,
                  template=None, validation: dict | None = None,
                  sensitivity: dict | None = None,
-                 workspace: dict | None = None) -> dict[str, Path]:
+                 workspace: dict | None = None,
+                 optimisation: dict | None = None) -> dict[str, Path]:
     """Write the report as HTML (and PDF).
 
     Parameters
@@ -227,7 +282,7 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
         claims = json.loads(Path(claims).read_text())
     claims = [c if isinstance(c, dict) else c.as_dict() for c in claims]
     html = render_html(build_context(meta, base_case, table, claims, figures, validation,
-                                     sensitivity, workspace), template)
+                                     sensitivity, workspace, optimisation), template)
     out = {"html": atomic_write(Path(html_path), lambda tmp: Path(tmp).write_text(html))}
     if pdf_path is not None:
         out["pdf"] = write_pdf(html, pdf_path)

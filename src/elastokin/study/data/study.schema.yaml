@@ -143,6 +143,52 @@ properties:
       overrides:
         type: object
         description: dotted case keys changed for the cases of the sample only
+  optimisation:
+    type: object
+    additionalProperties: false
+    description: >
+      a design optimisation (pymoo): design variables among case keys, one or two objectives,
+      constraints along the trajectory; every design is a case of the whole path
+    required: [variables, constraints]
+    properties:
+      variables:
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            range: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+            choices: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+            name: {type: string, pattern: "^[A-Za-z_][A-Za-z0-9_]*$"}
+            units: {type: string}
+            long_name: {type: string}
+          oneOf:
+            - required: [range]
+            - required: [choices]
+      objectives:
+        type: array
+        minItems: 1
+        maxItems: 2
+        uniqueItems: true
+        items: {enum: [link_mass, peak_displacement_error]}
+      constraints:
+        type: object
+        additionalProperties: false
+        required: [allowable_stress]
+        properties:
+          allowable_stress:
+            type: object
+            description: allowable stress of each link material, Pa
+            additionalProperties: {type: number, exclusiveMinimum: 0}
+          safety_factor: {type: number, minimum: 1, default: 1}
+          min_first_frequency: {type: number, minimum: 0, default: 0}
+      population: {type: integer, minimum: 4, default: 16}
+      generations: {type: integer, minimum: 1, default: 8}
+      seed: {type: integer, default: 1}
+      overrides:
+        type: object
+        description: dotted case keys changed for every design
   workspace_map:
     type: object
     additionalProperties: false
