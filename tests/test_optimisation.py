@@ -156,3 +156,20 @@ def test_the_optimiser_reaches_the_closed_form_optimum(base_settings, seed):
     found = opt.chosen_design(ds)
     assert found["materials.links"] == "aluminium"
     assert abs(found["section.radius"] - r_exact) < 2e-4
+
+
+def test_the_report_chapter_reads_the_designs_dataset(base_settings, tmp_path):
+    """The dataset round-trips through netCDF and the report's chapter states the searched
+    domain as configured, the counts and the chosen design, last in its table."""
+    from elastokin.io.netcdf import read_dataset, write_dataset
+    from elastokin.present.report.document import optimisation_context
+
+    spec = spec_of(base_settings, objectives=["link_mass", "peak_displacement_error"],
+                   population=8, generations=2)
+    ds = read_dataset(write_dataset(opt.optimise(spec, base_settings, closed_form),
+                                    tmp_path / "designs.nc"))
+    context = optimisation_context({"dataset": ds})
+    assert [v["domain"] for v in context["variables"]] == ["10 mm – 22 mm", "steel, aluminium"]
+    assert context["n_designs"] == ds.sizes["design"] and context["n_front"] >= 1
+    k = ds.attrs["chosen_design"]
+    assert context["chosen"]["mass"] == f"{float(ds['link_mass'][k]):.2f} kg"

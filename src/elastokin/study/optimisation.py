@@ -299,7 +299,8 @@ def designs_dataset(spec: OptimisationSpec, records: list[dict]) -> xr.Dataset:
         values = [r["design"][v.key] for r in records]
         data[v.name] = ("design", np.array(values, dtype=str if v.categorical else float),
                         {"long_name": v.long_name, "dotted_key": v.key,
-                         **({} if v.categorical else {"units": v.units})})
+                         **({"choices": " ".join(v.choices)} if v.categorical else
+                            {"units": v.units, "search_range": [v.low, v.high]})})
     quantities = {"link_mass": OBJECTIVES["link_mass"],
                   **{o: OUTPUTS[o][2:] for o in EVALUATED},
                   "allowable_stress": ("Pa", ("allowable stress of the link material over the "

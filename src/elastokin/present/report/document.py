@@ -122,11 +122,11 @@ def optimisation_context(optimisation: dict | None, base_case=None) -> dict | No
         return None
     ds = optimisation["dataset"]
     ds = read_dataset(ds) if isinstance(ds, (str, os.PathLike)) else ds
-    variables = [{"name": name, "key": da.attrs["dotted_key"],
-                  "domain": (", ".join(sorted({str(v) for v in da.values}))
-                             if da.dtype.kind in "US" else
-                             f"{fmt(float(da.values.min()))} – {fmt(float(da.values.max()))} "
-                             f"{da.attrs.get('units', '')}")}
+    variables = [{"name": name, "long_name": da.attrs.get("long_name", name),
+                  "key": da.attrs["dotted_key"],
+                  "domain": (da.attrs["choices"].replace(" ", ", ") if "choices" in da.attrs
+                             else " – ".join(format_quantity(float(v), da.attrs.get("units", ""))
+                                             for v in da.attrs["search_range"]))}
                  for name, da in ds.data_vars.items() if "dotted_key" in da.attrs]
     names = [v["name"] for v in variables]
 
@@ -152,8 +152,10 @@ def optimisation_context(optimisation: dict | None, base_case=None) -> dict | No
            "population": int(ds.attrs["population"]), "generations": int(ds.attrs["generations"]),
            "safety_factor": float(ds.attrs["safety_factor"]),
            "min_first_frequency": float(ds.attrs["min_first_frequency"]),
-           "columns": names, "front": [row(int(i)) for i in shown],
+           "columns": [v["long_name"] for v in variables], "front": [row(int(i)) for i in shown],
            "chosen": row(k) if k >= 0 else None, "compare": None,
+           "base_mass": (f"{float(ds.attrs['base_link_mass']):.2f} kg"
+                         if "base_link_mass" in ds.attrs else None),
            "figure": png_data_uri(optimisation["figure"]) if optimisation.get("figure") else None}
     if k >= 0 and optimisation.get("optimum") is not None and base_case is not None:
         cases = [read_dataset(c) if isinstance(c, (str, os.PathLike)) else c
