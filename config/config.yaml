@@ -123,6 +123,43 @@ optimisation:
   population: 12
   generations: 6
 
+# Readings of the paper: its claims tested again on other defensible versions of the study.
+# Each reading changes the base case (`overrides`) and may replace some sweeps' parameters
+# (`sweeps`); its sweeps are computed as sweeps of their own (results/sweeps/<reading>--<sweep>.nc),
+# sharing every case they have in common with the others. With time_step_check (the default)
+# every sweep of a reading is also computed at half its time step, and an acceleration claim
+# gets a verdict only where the two agree. as_configured is the study's own sweeps.
+readings:
+  as_configured:
+    description: the study's sweeps; the platform keeps its geometry, so its mass follows its density (36.3, 105.5, 120.4 kg for aluminium, steel, copper)
+  platform_mass_fixed:
+    description: the platform keeps 36.28 kg whatever its material, so materials act through the links only
+    sweeps:
+      materials:
+        product:
+          materials.platform: {values: [steel, aluminium, copper], name: platform_material, also: [platform.reference_material]}
+          materials.links: {values: [steel, aluminium, copper], name: link_material}
+  same_material:
+    description: platform and links of one material (the materials sweep along its diagonal)
+    sweeps:
+      materials:
+        parameters:
+          materials.platform: {values: [steel, aluminium, copper], name: platform_material}
+          materials.links: {values: [steel, aluminium, copper], name: link_material}
+  from_rest:
+    description: the elastic state starts from rest instead of the static deflection under gravity
+    overrides: {integration.initial_state: rest}
+  literal_2mm_links:
+    description: the paper's literal 2 mm link radius (the study reads it as 20 mm); far outside a linear model's range, shown for completeness
+    overrides: {section.radius: 0.002}
+    sweeps:
+      link_radius:
+        parameters:
+          section.radius: {values: [0.0016, 0.0018, 0.0020, 0.0022, 0.0024], name: link_radius, units: m, long_name: link radius}
+  faster_path:
+    description: the circle ten times faster (the same 2 rad of it in 0.1 s)
+    overrides: {trajectory.circle.angular_rate: 20.0, trajectory.duration: 0.1}
+
 # Thresholds of the tests of the paper's claims (fractions; the report states them).
 claims:
   flat_tolerance: 0.01      # a trend is flat when its fitted change over the sweep < 1 % of the mean
@@ -130,6 +167,8 @@ claims:
   stress_tolerance: 0.25    # claim 4 holds within +-25 % of stress_reference
   little_influence: 0.10    # "little influence" (claim 7): spread (max - min) / mean < 10 %
   pose_variation: 0.01      # "varies with the pose" (claim 8): range / mean along the path > 1 %
+  little_influence_relative: 0.25   # claim 7: the materials' spread < 25 % of the radius sweep's
+  tie_tolerance: 1.0e-6     # argmax / argmin: cases within 1e-6 (relative) of the extreme are tied
 
 report:
   title: Kineto-elastodynamic study of the 4-UPS-RPS parallel robot

@@ -18,14 +18,13 @@ from elastokin.quantities import format_quantity
 from elastokin.study.checks import Check, Claim, trend
 from elastokin.study.claims import evaluate_claims
 from elastokin.study.indicators import dynamic_share, indicator_table
+from elastokin.study.names import case_name, format_value
 from elastokin.study.paper import PAPER_CLAIMS
 from elastokin.study.spec import (
     BASE,
     DEFAULT_CLAIM_OPTIONS,
     Sweep,
     build_study,
-    case_name,
-    format_value,
     load_study,
 )
 from elastokin.study.sweeps import combine_sweep
@@ -93,7 +92,11 @@ def test_reference_study_computes_every_case_once():
     # base + 4 masses + 4 radii + 8 material combinations (aluminium on steel is the base),
     # and the sensitivity sample: 16 base samples x (6 parameters + 2)
     assert len(study.sensitivity_cases) == 16 * 8
-    assert len(study.cases) == 17 + 16 * 8
+    # the readings: each of the 17 cases at half the time step (as_configured); the steel and
+    # copper platforms at fixed mass, 6 cases at both steps (aluminium is the study's own); the
+    # diagonal of the materials (same_material) shares all; from rest, the literal 2 mm links
+    # and the faster path, 17 cases each at both steps
+    assert len(study.cases) == 17 + 16 * 8 + 17 + 2 * 6 + 0 + 3 * 2 * 17
     mass = study.sweeps["platform_mass"]
     assert mass.dims == ("platform_mass",)
     assert mass.cases[2] == BASE  # 36.28 kg is the base case

@@ -23,8 +23,9 @@ from .io.netcdf import write_dataset
 from .io.tables import write_table
 from .model.config import build_case
 from .solve.run import run, summary
-from .study.claims import evaluate_claims, write_claims
+from .study.claims import evaluate_readings, write_claims, write_readings
 from .study.indicators import case_indicators, indicator_table
+from .study.readings import AS_CONFIGURED
 from .study.spec import BASE, build_study, load_study, study_meta
 from .study.sweeps import combine_sweep
 
@@ -255,9 +256,13 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
         tables.append(table)
     table = pd.concat(tables, ignore_index=True)
     table_path = write_table(table, results / "tables" / "indicators.csv")
-    claims = evaluate_claims(table, study.sweep_parameters(), study.claim_options)
+    by_reading = evaluate_readings(table, study.readings, study.sweep_parameters(),
+                                   study.claim_options)
+    claims = by_reading[AS_CONFIGURED]
     claims_path = write_claims(claims, results / "tables" / "claims.json",
                                results / "tables" / "claims.csv")
+    write_readings(by_reading, results / "tables" / "claims_by_reading.json",
+                   results / "tables" / "claims_by_reading.csv")
     out = {"study": study, "claims": claims, "cases": paths, "sweeps": sweep_paths,
            "indicators": table_path, "claims_table": claims_path}
     if study.sensitivity is not None:
@@ -289,5 +294,6 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
 
         out["report"] = report_module.write_report(
             study_meta(study), paths[BASE], table_path, claims, out["figures"],
-            results / "report" / "report.html", results / "report" / "report.pdf")
+            results / "report" / "report.html", results / "report" / "report.pdf",
+            readings=results / "tables" / "claims_by_reading.json")
     return out

@@ -7,6 +7,7 @@ rule report:
         base_case=case_path(ek.BASE),
         indicators="results/tables/indicators.csv",
         claims="results/tables/claims.json",
+        readings="results/tables/claims_by_reading.json",
         figures=expand("results/figures/{figure}.png", figure=STUDY.figures),
         validation_opensees=VALIDATION_DATA["opensees"],
         validation_mesh=VALIDATION_DATA["mesh"],

@@ -39,12 +39,15 @@ rule claims:
     output:
         json="results/tables/claims.json",
         csv="results/tables/claims.csv",
+        readings_json="results/tables/claims_by_reading.json",
+        readings_csv="results/tables/claims_by_reading.csv",
     log:
         "results/logs/claims.log",
     threads: 1
     params:
         sweep_parameters=STUDY.sweep_parameters(),
         options=STUDY.claim_options,
+        readings={name: r.as_dict() for name, r in STUDY.readings.items()},
         source=SOURCE["study"],
     script:
         "../scripts/claims.py"

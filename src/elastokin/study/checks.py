@@ -20,7 +20,7 @@ from .indicators import select
 from .spec import BASE
 
 Direction = Literal["rising", "falling", "flat"]
-Verdict = Literal["reproduced", "not reproduced", "not tested"]
+Verdict = Literal["reproduced", "not reproduced", "undecided", "not tested"]
 
 
 @dataclass(frozen=True)
@@ -33,11 +33,15 @@ class Check:
       flat), the sign of a least-squares slope, flat when the fitted change over the sweep is
       below ``flat_tolerance`` of the mean; for ``limb='each'``, every limb.
     * ``argmax`` / ``argmin``: the case with the largest / smallest indicator has the parameter
-      values ``expect`` (``{dotted key: value}``, a subset).
+      values ``expect`` (``{dotted key: value}``, a subset). Cases within ``tie_tolerance``
+      (relative) of the extreme are tied: the check passes when every tied case has those
+      values, fails when none has, and is undecided otherwise.
     * ``largest_limb``: the limb ``expect`` has the largest indicator (in every case of the sweep).
     * ``value``: the base case's indicator is within ``stress_tolerance`` of ``expect``.
     * ``spread``: the indicator's spread over the sweep, (max − min) / mean, is below
-      ``little_influence`` (for every limb).
+      ``little_influence_relative`` of its spread over the sweep of the parameters ``expect``
+      (the radius sweep, say), for every limb; the absolute spread is stated beside it
+      against ``little_influence``.
     * ``varies``: the base case's range along the path, (max − min) / mean, is above
       ``pose_variation``.
 
@@ -68,9 +72,11 @@ class Claim:
 @dataclass(frozen=True)
 class CheckResult:
     check: Check
-    passed: bool | None  # None: not tested (the study has no such sweep)
+    passed: bool | None  # None: not tested (no such sweep), or undecided
     measured: str
     numbers: dict = field(default_factory=dict)
+    undecided: bool = False
+    """Tested, but no verdict: a tie, or two time steps that disagree."""
 
 
 @dataclass(frozen=True)
@@ -85,7 +91,8 @@ class ClaimResult:
                 "statement": self.claim.statement, "verdict": self.verdict,
                 "reason": self.reason,
                 "checks": [{"text": c.check.text, "passed": c.passed, "measured": c.measured,
-                            "numbers": c.numbers} for c in self.checks]}
+                            "numbers": c.numbers, "undecided": c.undecided}
+                           for c in self.checks]}
 
 
 def trend(x, y, flat_tolerance: float = 0.01) -> dict:
@@ -135,6 +142,7 @@ class Rows:
     sweep: str | None
     keys: dict
     options: dict
+    sweep_parameters: dict = field(default_factory=dict)
 
     @property
     def units(self) -> str:
@@ -166,24 +174,52 @@ def _trend(r: Rows) -> CheckResult:
     first = numbers[next(iter(numbers))]
     measured = (f"{_label(check.quantity, check.statistic)} as {key} goes "
                 f"{first['x_first']:g} → {first['x_last']:g}: " + "; ".join(parts))
+    if check.quantity.endswith("_error") and check.limb != "each":
+        side = {}     # the claim names one statistic; the others shown beside it
+        for statistic, shown in (("mean", "mean"), ("rms", "RMS"), ("max", "peak")):
+            other = select(r.table, r.sweep, check.quantity, statistic, check.limb)
+            if not other.empty:
+                t = trend(other[dim].astype(float), other["value"],
+                          r.options["flat_tolerance"])
+                side[statistic] = t
+                change = t["last"] / t["first"] - 1 if t["first"] else float("nan")
+                parts.append(f"{shown} {t['direction']} ({change:+.0%})")
+        numbers["statistics"] = side
+        measured += " [" + ", ".join(parts[len(limbs):]) + "]"
     return CheckResult(check, bool(ok), measured, numbers)
 
 
 def _extreme(r: Rows) -> CheckResult:
     """The case with the largest (``argmax``) or smallest (``argmin``) indicator has the
-    parameter values ``expect``."""
+    parameter values ``expect``; cases within ``tie_tolerance`` of it are tied with it."""
     check, rows, fmt = r.check, r.rows, r.fmt
     largest = check.test == "argmax"
-    i = rows["value"].idxmax() if largest else rows["value"].idxmin()
-    found = {key: rows.at[i, dim] for dim, key in r.keys.items()}
-    ok = all(str(found.get(k)) == str(v) for k, v in check.expect.items())
-    desc = ", ".join(f"{k.split('.')[-1]} {v}" for k, v in found.items())
-    other = rows["value"].min() if largest else rows["value"].max()
-    measured = (f"{'largest' if largest else 'smallest'} "
-                f"{_label(check.quantity, check.statistic)}: {fmt(rows.at[i, 'value'])} with "
-                f"{desc} ({'smallest' if largest else 'largest'} {fmt(other)})")
-    return CheckResult(check, bool(ok), measured, {"case": rows.at[i, "case"], **found,
-                                                   "value": float(rows.at[i, "value"])})
+    values = rows["value"].astype(float)
+    extreme = values.max() if largest else values.min()
+    tol = r.options.get("tie_tolerance", 0.0) * abs(extreme)
+    tied = rows[(values - extreme).abs() <= tol]
+    found = [{key: row[dim] for dim, key in r.keys.items()} for _, row in tied.iterrows()]
+    matches = [all(str(f.get(k)) == str(v) for k, v in check.expect.items()) for f in found]
+    ok = True if all(matches) else (False if not any(matches) else None)
+
+    def desc(f):
+        return ", ".join(f"{k.split('.')[-1]} {v}" for k, v in f.items())
+
+    other = values.min() if largest else values.max()
+    which = "largest" if largest else "smallest"
+    text = _label(check.quantity, check.statistic)
+    if len(tied) > 1:
+        measured = (f"{which} {text}: {fmt(extreme)}, a tie (within "
+                    f"{r.options.get('tie_tolerance', 0.0):.0e} relative) of "
+                    f"{len(tied)} cases: " + "; ".join(desc(f) for f in found)
+                    + f" ({'smallest' if largest else 'largest'} {fmt(other)})")
+    else:
+        measured = (f"{which} {text}: {fmt(extreme)} with {desc(found[0])} "
+                    f"({'smallest' if largest else 'largest'} {fmt(other)})")
+    return CheckResult(check, ok, measured,
+                       {"cases": list(tied["case"]), "tied": len(tied), "value": float(extreme),
+                        **(found[0] if len(found) == 1 else {})},
+                       undecided=ok is None)
 
 
 def _largest_limb(r: Rows) -> CheckResult:
@@ -218,22 +254,42 @@ def _value(r: Rows) -> CheckResult:
     return CheckResult(check, bool(ok), measured, {"value": value, "relative": rel})
 
 
-def _spread(r: Rows) -> CheckResult:
-    """The indicator's spread over the sweep, (max − min) / mean, is below
-    ``little_influence`` for every limb."""
-    check, rows, options = r.check, r.rows, r.options
-    spreads = {}
+def _spreads(rows) -> dict:
+    """(max − min) / mean |value| of each limb's indicator over the rows."""
+    out = {}
     for lb, part in rows.groupby("limb"):
         v = part["value"].to_numpy(float)
-        spreads[lb] = float(np.ptp(v) / np.mean(np.abs(v)))
+        out[lb] = float(np.ptp(v) / np.mean(np.abs(v)))
+    return out
+
+
+def _spread(r: Rows) -> CheckResult:
+    """The indicator's spread over the sweep is below ``little_influence_relative`` of its
+    spread over the sweep of the parameters ``expect``, for every limb (without a reference
+    sweep: below ``little_influence``)."""
+    check, rows, options = r.check, r.rows, r.options
+    spreads = _spreads(rows)
     worst = max(spreads, key=spreads.get)
-    ok = spreads[worst] < options["little_influence"]
-    measured = (f"spread (max − min)/mean of {_label(check.quantity, check.statistic)} over "
-                f"{len(rows) // max(len(spreads), 1)} cases: "
-                + ", ".join(f"{'limb ' + lb if lb else 'all'} {s:.0%}"
-                            for lb, s in spreads.items())
-                + f" (threshold {options['little_influence']:.0%})")
-    return CheckResult(check, bool(ok), measured, {"spread": spreads})
+    text = (f"spread (max − min)/mean of {_label(check.quantity, check.statistic)} over "
+            f"{len(rows) // max(len(spreads), 1)} cases: "
+            + ", ".join(f"{'limb ' + lb if lb else 'all'} {s:.0%}" for lb, s in spreads.items()))
+    reference = find_sweep(tuple(check.expect or ()), r.sweep_parameters) if check.expect else None
+    if reference is None:
+        ok = spreads[worst] < options["little_influence"]
+        return CheckResult(check, bool(ok), text + f" (threshold {options['little_influence']:.0%})",
+                           {"spread": spreads})
+    ref = _spreads(select(r.table, reference, check.quantity, check.statistic, "*"))
+    ratios = {lb: spreads[lb] / ref[lb] if ref.get(lb) else float("inf") for lb in spreads}
+    worst = max(ratios, key=ratios.get)
+    ok = ratios[worst] < options["little_influence_relative"]
+    measured = (text + f"; against the {reference!r} sweep's "
+                + ", ".join(f"{ref[lb]:.0%}" for lb in spreads if lb in ref)
+                + f": ratio up to {ratios[worst]:.2f} (limb {worst}; threshold "
+                f"{options['little_influence_relative']:g}); absolute threshold "
+                f"{options['little_influence']:.0%} "
+                f"{'met' if spreads[max(spreads, key=spreads.get)] < options['little_influence'] else 'not met'}")
+    return CheckResult(check, bool(ok), measured, {"spread": spreads, "reference": ref,
+                                                   "ratio": ratios})
 
 
 def _varies(r: Rows) -> CheckResult:
@@ -287,4 +343,4 @@ def evaluate_check(check: Check, table, sweep_parameters: dict, options: dict) -
     if rows.empty:
         return CheckResult(check, None, f"not tested: no {_label(check.quantity, check.statistic)}"
                                         " in the indicator table")
-    return TESTS[check.test](Rows(check, rows, table, sweep, keys, options))
+    return TESTS[check.test](Rows(check, rows, table, sweep, keys, options, sweep_parameters))

@@ -65,7 +65,8 @@ PAPER_CLAIMS: tuple[Claim, ...] = (
     ), reasons.reason_measured),
     Claim(7, 9, "Materials have little influence on the equivalent stress", (
         Check("mean equivalent stress of each limb varies little over the material "
-              "combinations", "spread", _MATERIALS, "equivalent_stress", "mean", None),
+              "combinations, against its variation over the link radii", "spread", _MATERIALS,
+              "equivalent_stress", "mean", _RADIUS),
     ), reasons.reason_materials_stress),
     Claim(8, 10, "The natural frequency varies with the pose along the trajectory", (
         Check("first natural frequency changes along the path", "varies", (),

@@ -22,28 +22,33 @@ from __future__ import annotations
 import copy
 import functools
 import hashlib
-import itertools
 import json
 import re
 import warnings
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
 
 import numpy as np
 import yaml
 
 from ..errors import ConfigError, ConfigWarning, WorkspaceError
 from ..model.config import build_case
-from ..model.motion import check_motion
 from ..model.schema import validate_against
 from ..model.settings import apply_overrides, read_settings
 from .execution import DEFAULT_EXECUTION, chunks_of, execution_settings
 from .figures import Figure, figure_spec
-from .names import BASE, _get, _override, case_name, format_value
+from .names import BASE, _override
 from .optimisation import OptimisationSpec, corner_designs, design_settings, optimisation_spec
+from .readings import Reading, build_readings
 from .sensitivity import SobolSpec, points, sample, sobol_spec
+from .sweep_cases import (  # noqa: F401 (Parameter: re-exported, part of the study's API)
+    Parameter,
+    Sweep,
+    _checked,
+    _preflight,
+    sweep_from_spec,
+)
 
 DEFAULT_CLAIM_OPTIONS = {
     "flat_tolerance": 0.01,
@@ -51,6 +56,8 @@ DEFAULT_CLAIM_OPTIONS = {
     "stress_tolerance": 0.25,
     "little_influence": 0.10,
     "pose_variation": 0.01,
+    "little_influence_relative": 0.25,
+    "tie_tolerance": 1.0e-6,
 }
 """Thresholds of the claim tests (the schema's defaults; see config/README.md)."""
 
@@ -61,81 +68,6 @@ CASE_PROPERTIES = {
     "platform_material": ("", "platform material"),
 }
 """Per-case attributes kept as coordinates along a sweep's dimensions: (units, long name)."""
-
-@dataclass(frozen=True)
-class Parameter:
-    """One swept case key: ``key`` (dotted), the dimension ``name`` and the ``values``."""
-
-    key: str
-    name: str
-    values: tuple
-    units: str = ""
-    long_name: str = ""
-
-    @property
-    def numeric(self) -> bool:
-        return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in self.values)
-
-
-
-@dataclass(frozen=True)
-class Sweep:
-    """A sweep: ``parameters`` varied together (``mode='zip'``) or as a grid (``'product'``).
-
-    ``cases`` lists the case names in C order over ``dims`` (shape ``shape``).
-    """
-
-    name: str
-    mode: Literal["zip", "product"]
-    parameters: tuple[Parameter, ...]
-    cases: tuple[str, ...]
-    description: str = ""
-
-    @property
-    def dims(self) -> tuple[str, ...]:
-        if not self.parameters:
-            return ()
-        if self.mode == "zip":
-            return (self.parameters[0].name,)
-        return tuple(p.name for p in self.parameters)
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        if not self.parameters:
-            return ()
-        if self.mode == "zip":
-            return (len(self.parameters[0].values),)
-        return tuple(len(p.values) for p in self.parameters)
-
-    def points(self) -> list[dict[str, Any]]:
-        """The parameter values of each case, ``{key: value}``, in the order of ``cases``."""
-        if not self.parameters:
-            return [{}]
-        if self.mode == "zip":
-            return [{p.key: p.values[i] for p in self.parameters} for i in range(self.shape[0])]
-        return [dict(zip([p.key for p in self.parameters], combo))
-                for combo in itertools.product(*(p.values for p in self.parameters))]
-
-    @property
-    def keys(self) -> dict[str, str]:
-        """``{dimension or coordinate name: dotted case key}``."""
-        return {p.name: p.key for p in self.parameters}
-
-    def as_dict(self) -> dict:
-        """Plain data (what a workflow rule passes to its script); see :meth:`from_dict`."""
-        return {"name": self.name, "mode": self.mode, "description": self.description,
-                "cases": list(self.cases),
-                "parameters": [{"key": p.key, "name": p.name, "values": list(p.values),
-                                "units": p.units, "long_name": p.long_name}
-                               for p in self.parameters]}
-
-    @classmethod
-    def from_dict(cls, data: dict) -> Sweep:
-        return cls(name=data["name"], mode=data["mode"], description=data.get("description", ""),
-                   cases=tuple(data["cases"]),
-                   parameters=tuple(Parameter(**{**p, "values": tuple(p["values"])})
-                                    for p in data["parameters"]))
-
 
 @dataclass(frozen=True, eq=False)
 class Study:
@@ -154,6 +86,7 @@ class Study:
     sensitivity_cases: tuple[str, ...] = ()
     workspace: dict | None = None
     optimisation: OptimisationSpec | None = None
+    readings: dict[str, Reading] = field(default_factory=dict)
     chunks: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def case_settings(self, name: str) -> dict:
@@ -207,31 +140,6 @@ class Study:
 def _digest(data) -> str:
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(text.encode()).hexdigest()
-
-
-def _parameters(sweep_name: str, spec: dict, mode: str) -> tuple[Parameter, ...]:
-    params = []
-    for key, entry in (spec or {}).items():
-        where = f"sweeps.{sweep_name}.{mode}.{key}"
-        if isinstance(entry, list):
-            entry = {"values": entry}
-        if not isinstance(entry, dict) or not isinstance(entry.get("values"), list) or \
-                not entry["values"]:
-            raise ConfigError(f"{where}: expected a non-empty list of values or a mapping with "
-                              f"'values', got {entry!r}")
-        name = entry.get("name", key.replace(".", "_"))
-        if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
-            raise ConfigError(f"{where}.name: expected an identifier, got {name!r}")
-        values = tuple(entry["values"])
-        for v in values:
-            format_value(v)
-        if len({format_value(v) for v in values}) != len(values):
-            raise ConfigError(f"{where}.values: expected distinct values (to 6 significant "
-                              f"digits), got {list(values)!r}")
-        params.append(Parameter(key=key, name=name, values=values, units=entry.get("units", ""),
-                                long_name=entry.get("long_name", key)))
-    return tuple(params)
-
 
 
 @functools.cache
@@ -290,7 +198,7 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
     validate_against(config, study_schema(), "study configuration")
     config = copy.deepcopy(config)
     known = {"base_case", "overrides", "sweeps", "claims", "report", "execution", "sensitivity",
-             "workspace_map", "optimisation"}
+             "workspace_map", "optimisation", "readings"}
     unknown = sorted(set(config) - known)
     if unknown:
         raise ConfigError(f"study configuration: unknown key {unknown[0]!r}; expected one of: "
@@ -324,38 +232,8 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
             raise ConfigError(f"sweeps: expected sweep names of letters, digits, '_', '.', '-', "
                               f"got {sweep_name!r}")
         spec = spec or {}
-        if "parameters" in spec and "product" in spec:
-            raise ConfigError(f"sweeps.{sweep_name}: give either 'parameters' (varied together) "
-                              "or 'product' (a grid), not both")
-        mode = "product" if "product" in spec else "zip"
-        section = "product" if mode == "product" else "parameters"
-        params = _parameters(sweep_name, spec.get(section), section)
-        if mode == "zip" and len({len(p.values) for p in params}) > 1:
-            raise ConfigError(f"sweeps.{sweep_name}.parameters: parameters varied together need "
-                              f"lists of equal length, got "
-                              f"{ {p.key: len(p.values) for p in params} }")
-        if len({p.name for p in params}) != len(params):
-            raise ConfigError(f"sweeps.{sweep_name}: parameter names must be distinct")
-        sweep = Sweep(name=sweep_name, mode=mode, parameters=params, cases=(),
-                      description=spec.get("description", ""))
-        names = []
-        for point in sweep.points():
-            settings = apply_overrides(base_settings, [_override(k, v) for k, v in point.items()])
-            changes = {k: v for k, v in point.items() if _get(base_settings, k) != v}
-            name = BASE if settings == base_settings else case_name(changes)
-            change_list = tuple(_override(k, v) for k, v in sorted(changes.items()))
-            if name in cases and cases[name] != change_list and \
-                    apply_overrides(base_settings, cases[name]) != settings:
-                raise ConfigError(f"sweeps.{sweep_name}: case {name!r} stands for two different "
-                                  f"cases ({', '.join(cases[name])} and {', '.join(change_list)})"
-                                  "; use values that differ in 6 significant digits")
-            if name not in cases:
-                settings["name"] = name
-                _checked(settings, motions, f"sweeps.{sweep_name}")
-                cases[name] = change_list
-            names.append(name)
-        sweeps[sweep_name] = sweep = Sweep(name=sweep_name, mode=mode, parameters=params,
-                                           cases=tuple(names), description=sweep.description)
+        sweeps[sweep_name] = sweep = sweep_from_spec(sweep_name, spec, base_settings, {}, cases,
+                                                     motions)
         for k, fig_spec in enumerate(spec.get("figures") or []):
             fig = figure_spec(sweep, fig_spec, f"sweeps.{sweep_name}.figures.{k}")
             if fig.name in figures:
@@ -363,6 +241,11 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
                                   "is used twice")
             figures[fig.name] = fig
 
+    readings, reading_sweeps = build_readings(
+        config.get("readings"), sweep_specs, base_settings,
+        lambda name, spec, changes, reading: sweep_from_spec(name, spec, base_settings, changes,
+                                                              cases, motions, reading))
+    sweeps.update(reading_sweeps)
     claims = {**DEFAULT_CLAIM_OPTIONS, **(config.get("claims") or {})}
     unknown = sorted(set(claims) - set(DEFAULT_CLAIM_OPTIONS))
     if unknown:
@@ -386,7 +269,7 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
                  claim_options=claims, report=report, config=config,
                  base_case_file=str(base_file), execution=execution,
                  sensitivity=sensitivity, sensitivity_cases=sensitivity_cases,
-                 workspace=workspace, optimisation=optimisation,
+                 workspace=workspace, optimisation=optimisation, readings=readings,
                  chunks=chunks_of(sweeps, cases, execution["chunk_size"]))
 
 
@@ -427,26 +310,6 @@ def _workspace_settings(spec) -> dict | None:
     return out
 
 
-def _checked(settings: dict, motions: set[str], where: str) -> None:
-    """Build a case of the study and check its motion (:func:`_preflight`); any error is one
-    line naming ``where`` and the case."""
-    try:
-        _preflight(build_case(settings), motions)
-    except (ConfigError, WorkspaceError) as exc:
-        raise ConfigError(f"{where}: case {settings['name']!r}: {exc}") from None
-
-
-def _preflight(case, motions: set[str]) -> None:
-    """The workspace checks of a case's motion on a coarse grid (:func:`check_motion`), once
-    for the cases that share a mechanism and a trajectory (a sweep of masses or materials
-    moves them all alike)."""
-    key = json.dumps({"mechanism": case.settings["mechanism"],
-                      "trajectory": case.settings["trajectory"]}, sort_keys=True)
-    if key not in motions:
-        check_motion(case)
-        motions.add(key)
-
-
 def load_study(path: str | Path, overrides: dict | None = None) -> Study:
     """Read a study configuration file (YAML); relative paths resolve from its directory.
 
@@ -469,7 +332,9 @@ def study_meta(study: Study) -> dict:
                           "parameters": [{"key": p.key, "name": p.name, "values": list(p.values),
                                           "units": p.units, "long_name": p.long_name}
                                          for p in s.parameters],
-                          "cases": list(s.cases)} for name, s in study.sweeps.items()},
+                          "cases": list(s.cases)} for name, s in study.sweeps.items()
+                   if not s.reading},
+        "readings": {name: r.as_dict() for name, r in study.readings.items()},
         "figures": {name: {"kind": f.kind, "sweep": f.sweep, "number": f.number,
                            "title": f.title, "caption": f.caption}
                     for name, f in study.figures.items()},

@@ -169,9 +169,53 @@ def optimisation_context(optimisation: dict | None, base_case=None) -> dict | No
     return out
 
 
+def regime_context(ds, settings: dict) -> dict:
+    """How slow the path is against the first natural frequency, and the static sag that the
+    errors then follow (plain data, from the base case's dataset and settings)."""
+    trajectory = settings["trajectory"]
+    duration = float(trajectory["duration"])
+    if trajectory["kind"] == "circle":
+        path_frequency = float(trajectory["circle"]["angular_rate"]) / (2 * np.pi)
+    else:
+        path_frequency = 1.0 / duration
+    f1 = ds["natural_frequency"].isel(mode=0).values
+    error = ds["displacement_error_magnitude"].values
+    return {"path_frequency": f"{path_frequency:.3g} Hz", "duration": f"{duration:g} s",
+            "f1_min": f"{float(f1.min()):.1f} Hz", "f1_max": f"{float(f1.max()):.1f} Hz",
+            "ratio": f"{path_frequency / float(f1.min()):.1e}",
+            "periods": f"{duration * float(f1.min()):.0f}",
+            "sag_start": format_quantity(float(error[0]), "m"),
+            "error_mean": format_quantity(float(error.mean()), "m"),
+            "error_max": format_quantity(float(error.max()), "m"),
+            "initial_state": settings["integration"]["initial_state"]}
+
+
+def readings_context(readings, meta: dict) -> list[dict] | None:
+    """The claim × reading table (plain data): per claim, each reading's verdict and its
+    checks' measurements, and the readings under which it is reproduced."""
+    if not readings:
+        return None
+    if isinstance(readings, (str, os.PathLike)):
+        readings = json.loads(Path(readings).read_text())
+    descriptions = {name: r.get("description", "") for name, r in
+                    (meta.get("readings") or {}).items()}
+    names = list(readings)
+    rows = []
+    for k, claim in enumerate(readings[names[0]]):
+        cells = [{"reading": n, "verdict": readings[n][k]["verdict"],
+                  "checks": readings[n][k]["checks"], "reason": readings[n][k].get("reason", "")}
+                 for n in names]
+        rows.append({"number": claim["number"], "statement": claim["statement"],
+                     "cells": cells,
+                     "reproduced_under": [c["reading"] for c in cells
+                                          if c["verdict"] == "reproduced"]})
+    return {"names": names, "descriptions": descriptions, "rows": rows}
+
+
 def build_context(meta: dict, base_case, table, claims: list[dict], figures: dict,
                   validation: dict | None = None, sensitivity: dict | None = None,
-                  workspace: dict | None = None, optimisation: dict | None = None) -> dict:
+                  workspace: dict | None = None, optimisation: dict | None = None,
+                  readings=None) -> dict:
     """Everything the template shows, as plain data (``validation``: see
     :func:`validation_context`)."""
     ds = read_dataset(base_case) if isinstance(base_case, (str, os.PathLike)) else base_case
@@ -222,11 +266,14 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
         "indicators": indicator_tables(table, meta),
         "claims": claims,
         "claim_options": meta["claim_options"],
-        "summary": {v: verdicts.count(v) for v in ("reproduced", "not reproduced", "not tested")},
+        "summary": {v: verdicts.count(v) for v in ("reproduced", "not reproduced", "undecided",
+                                                   "not tested")},
         "validation": validation_context(validation),
         "sensitivity": sensitivity_context(sensitivity),
         "workspace": workspace_context(workspace),
         "optimisation": optimisation_context(optimisation, ds),
+        "regime": regime_context(ds, settings),
+        "readings": readings_context(readings, meta),
     }
 
 
@@ -260,7 +307,7 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
                  template=None, validation: dict | None = None,
                  sensitivity: dict | None = None,
                  workspace: dict | None = None,
-                 optimisation: dict | None = None) -> dict[str, Path]:
+                 optimisation: dict | None = None, readings=None) -> dict[str, Path]:
     """Write the report as HTML (and PDF).
 
     Parameters
@@ -284,7 +331,8 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
         claims = json.loads(Path(claims).read_text())
     claims = [c if isinstance(c, dict) else c.as_dict() for c in claims]
     html = render_html(build_context(meta, base_case, table, claims, figures, validation,
-                                     sensitivity, workspace, optimisation), template)
+                                     sensitivity, workspace, optimisation, readings),
+                       template)
     out = {"html": atomic_write(Path(html_path), lambda tmp: Path(tmp).write_text(html))}
     if pdf_path is not None:
         out["pdf"] = write_pdf(html, pdf_path)

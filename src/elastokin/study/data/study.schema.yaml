@@ -38,6 +38,10 @@ $defs:
             pattern: "^[A-Za-z_][A-Za-z0-9_]*$"
           units: {type: string, description: "units of the values, e.g. kg, m"}
           long_name: {type: string, description: "axis label, e.g. platform mass"}
+          also:
+            type: array
+            description: more dotted keys that take the same values (no dimension of their own)
+            items: {type: string}
   parameters:
     type: object
     propertyNames: {pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z0-9_]+)*$"}
@@ -143,6 +147,32 @@ properties:
       overrides:
         type: object
         description: dotted case keys changed for the cases of the sample only
+  readings:
+    type: object
+    description: >
+      readings of the paper: the claims tested again on the base case changed by `overrides`
+      and with some sweeps' parameters replaced; as_configured is the study's own sweeps
+    propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      properties:
+        description: {type: string}
+        overrides: {type: object, description: dotted case keys changed for the reading}
+        sweeps:
+          type: object
+          description: sweeps of the study whose parameters the reading replaces
+          additionalProperties:
+            type: object
+            additionalProperties: false
+            properties:
+              parameters: {$ref: "#/$defs/parameters"}
+              product: {$ref: "#/$defs/parameters"}
+            not: {required: [parameters, product]}
+        time_step_check:
+          type: boolean
+          default: true
+          description: every sweep of the reading also at half the time step
   optimisation:
     type: object
     additionalProperties: false
@@ -215,6 +245,8 @@ properties:
       stress_tolerance: {type: number, exclusiveMinimum: 0, default: 0.25}
       little_influence: {type: number, exclusiveMinimum: 0, default: 0.10}
       pose_variation: {type: number, exclusiveMinimum: 0, default: 0.01}
+      little_influence_relative: {type: number, exclusiveMinimum: 0, default: 0.25}
+      tie_tolerance: {type: number, minimum: 0, default: 1.0e-6}
   report:
     type: object
     additionalProperties: false
