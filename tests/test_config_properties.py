@@ -71,6 +71,7 @@ def test_any_override_of_a_known_key(key, value):
 
 @SETTINGS
 @given(text=st.text(max_size=40))
+@example(text="0\n0=\x1f")       # once found: a line break in the key of a bad value
 def test_any_override_text(text):
     _either_a_case_or_one_line(BASE, overrides=[text])
 

@@ -92,9 +92,10 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     try:
         parsed = load_yaml(value)
     except ConfigError as exc:
-        raise ConfigError(f"--set {key.strip()}: {exc}") from None
+        raise ConfigError(f"--set {_key(key.strip().split('.'))}: {exc}") from None
     except yaml.YAMLError as exc:
-        raise ConfigError(f"--set {key.strip()}: value {_short(value)} is not valid YAML "
+        raise ConfigError(f"--set {_key(key.strip().split('.'))}: value {_short(value)} is not "
+                          "valid YAML "
                           f"({getattr(exc, 'problem', None) or 'unreadable'})") from None
     return key.strip().split("."), parsed
 
@@ -116,13 +117,13 @@ def apply_overrides(settings: dict, overrides: list[str] | tuple[str, ...]) -> d
         elif isinstance(node, dict):
             node[last] = value
         else:
-            raise ConfigError(f"--set {'.'.join(path)}: {'.'.join(path[:-1])} is not a mapping")
+            raise ConfigError(f"--set {_key(path)}: {_key(path[:-1])} is not a mapping")
     return result
 
 
 def _index(node: list, part: str, path: list[str]) -> int:
     if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
-        raise ConfigError(f"--set {'.'.join(path)}: expected a list index in "
+        raise ConfigError(f"--set {_key(path)}: expected a list index in "
                           f"0..{len(node) - 1}, got {part!r}")
     return int(part)
 
@@ -134,7 +135,7 @@ def _child(node, part: str, path: list[str], create: bool):
         if part not in node and create:
             node[part] = {}
         return node[part]
-    raise ConfigError(f"--set {'.'.join(path)}: {'.'.join(path[:-1])} is not a mapping")
+    raise ConfigError(f"--set {_key(path)}: {_key(path[:-1])} is not a mapping")
 
 
 def read_settings(path: str | Path) -> dict:
