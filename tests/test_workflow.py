@@ -101,7 +101,13 @@ def test_report_holds_every_figure_and_the_claims(tiny):
     assert html.count('src="data:image/png;base64,') == len(study.figures) + len(
         VALIDATION_FIGURES) + 2         # and the sensitivity and workspace figures
     assert 'id="sensitivity"' in html and 'id="workspace"' in html
-    assert not re.search(r'(src|href)="(https?:)?//', html)  # self-contained
+    # self-contained: no external image, link, stylesheet, font or import; every internal link
+    # (the table of contents) lands on an element of the page
+    assert not re.search(r'(src|href)="(https?:)?//', html)
+    assert not re.search(r"<link\b|@import|url\(\s*['\"]?(https?:)?//", html)
+    ids = set(re.findall(r'id="([^"]+)"', html))
+    targets = set(re.findall(r'href="#([^"]+)"', html))
+    assert targets and targets <= ids, targets - ids
     assert 'id="claims"' in html
     for verdict in ("reproduced", "not tested"):
         assert f">{verdict}</td>" in html

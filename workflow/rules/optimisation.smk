@@ -15,7 +15,8 @@ if STUDY.optimisation is not None:
         params:
             spec=optimisation_spec_as_dict(STUDY.optimisation),
             settings=STUDY.base_settings,
-            source=SOURCE["solver"],
+            # the designs follow from the solver and from the search (study.optimisation)
+            source=[SOURCE["solver"], SOURCE["study"]],
         script:
             "../scripts/optimise.py"
 
@@ -30,7 +31,7 @@ if STUDY.optimisation is not None:
         params:
             spec=optimisation_spec_as_dict(STUDY.optimisation),
             settings=STUDY.base_settings,
-            source=SOURCE["solver"],
+            source=[SOURCE["solver"], SOURCE["study"]],
         script:
             "../scripts/optimum_case.py"
 

@@ -215,30 +215,33 @@ def frequency(table, spec: Figure, ds=None):
     import seaborn as sns
 
     categorical = not spec.axis.get("numeric", True)
-    fig, axes = new_figure(1, 1, (10.5, 5) if categorical else (8, 5))
-    ax = axes[0, 0]
     if categorical:
         if ds is None:
             raise ValueError("a frequency figure of a categorical sweep needs the sweep dataset")
+        # one panel per level of the second parameter, a line per level of the first: nine
+        # lines on one axes cross each other unreadably
         x, hue = spec.axis["parameter"], spec.hue
         f1 = ds["natural_frequency"].sel(mode=1)
         x_levels = [str(v) for v in ds[x].values]
         colors = sns.color_palette(PALETTE, len(x_levels))
-        styles = ["-", "--", ":", "-."]
         hue_levels = [str(v) for v in ds[hue].values] if hue else [None]
-        for i, xv in enumerate(x_levels):
-            for j, hv in enumerate(hue_levels):
+        fig, axes = new_figure(1, len(hue_levels), (10, 4.2), sharey=True)
+        for j, hv in enumerate(hue_levels):
+            ax = axes[0, j]
+            for i, xv in enumerate(x_levels):
                 sel = {x: ds[x].values[i]}
                 if hv is not None:
                     sel[hue] = ds[hue].values[j]
-                label = f"{spec.axis['long_name']} {xv}" + (
-                    f", {ds[hue].attrs.get('long_name', hue)} {hv}" if hv else "")
                 ax.plot(ds["modal_time"].values, f1.sel(sel).values, color=colors[i],
-                        ls=styles[j % len(styles)], marker="o", ms=2, lw=1.3, label=label)
-        ax.set_xlabel(f"time ({ds['modal_time'].attrs.get('units', 's')})")
-        ax.set_ylabel("first natural frequency (Hz)")
-        ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize="small")
+                        marker="o", ms=2, lw=1.3, label=f"{spec.axis['long_name']} {xv}")
+            if hv is not None:
+                ax.set_title(f"{ds[hue].attrs.get('long_name', hue)} {hv}", fontsize="small")
+            ax.set_xlabel(f"time ({ds['modal_time'].attrs.get('units', 's')})")
+        axes[0, 0].set_ylabel("first natural frequency (Hz)")
+        axes[0, 0].legend(loc="best", fontsize="small")
         return fig
+    fig, axes = new_figure(1, 1, (8, 5))
+    ax = axes[0, 0]
     hue = spec.hue
     levels = _category_order(table, hue) if hue else [None]
     colors = sns.color_palette(PALETTE, max(len(levels), 1))

@@ -12,6 +12,10 @@ from ..quantities import pretty_units, si_scale
 PALETTE = "colorblind"
 """seaborn palette of categorical lines (every level visible)."""
 
+FIGURE_WIDTH = 10.0
+"""Width of every figure, inches: the report shows each at the width of its text, so with one
+width for all, one font size in points is one size on the page."""
+
 
 def scaled(values, units: str) -> tuple[float, str]:
     """Factor and displayed units for data ``values`` in ``units`` (SI prefix from the max)."""
@@ -39,7 +43,7 @@ def new_figure(nrows, ncols, size, **kw):
 
 def save(fig, png, svg, dpi: int) -> list[Path]:
     """Write the figure as PNG (and SVG), each atomically (a crash never leaves a partial
-    image). Returns the paths written.
+    image), :data:`FIGURE_WIDTH` wide at its aspect ratio. Returns the paths written.
 
     The PNG is opaque RGB (the figures have a white background; without an alpha channel the
     PDF report embeds it without splitting off a mask), drawn once at ``dpi``. The layout the
@@ -49,6 +53,8 @@ def save(fig, png, svg, dpi: int) -> list[Path]:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
+    width, height = fig.get_size_inches()
+    fig.set_size_inches(FIGURE_WIDTH, height * FIGURE_WIDTH / width)
     canvas = FigureCanvasAgg(fig)
     screen_dpi = fig.dpi
     fig.set_dpi(dpi)
