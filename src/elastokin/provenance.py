@@ -22,7 +22,8 @@ STAGES = {
     "solver": ("model", "fe", "solve"),
     "study": ("study",),
     "plotting": ("present/figures.py", "present/validation_figures.py",
-                 "present/sensitivity_figures.py", "present/workspace_figures.py"),
+                 "present/sensitivity_figures.py", "present/workspace_figures.py",
+                 "present/robot.py"),
     "report": ("present/report",),
     "validation": ("validation",),
 }
