@@ -140,6 +140,13 @@ CORPUS = [
     ("output empty", ["run", "{ref}", "-o", ""], None, "-o: expected a file path"),
     ("output a fifo", ["run", "{ref}", "-o", "{tmp}/fifo.nc"], "FIFO", "-o: "),
     ("output in proc", ["run", "{ref}", "-o", "/proc/elastokin-case.nc"], None, "-o: "),
+    ("modes output parent missing", ["modes", "{ref}", "-o", "{tmp}/no/such/dir/x.nc"], None,
+     "-o: the folder"),
+    ("modes vtk is a directory", ["modes", "{ref}", "--vtk", "{tmp}"], None, "--vtk: "),
+    ("modes vtk suffix", ["modes", "{ref}", "--vtk", "{tmp}/out/mesh.txt"], None,
+     "--vtk: expected a .vtu or .vtk file"),
+    ("modes vtk two instants", ["modes", "{ref}", "--time", "0", "0.5", "--vtk",
+                                "{tmp}/out/mesh.vtu"], None, "--vtk: expected one --time instant"),
     # ---- overrides -------------------------------------------------------------------------
     ("override without key", _run("=3"), None, "--set: expected dotted.key=value"),
     ("override bad yaml", _run("platform.mass=[1,"), None, "--set platform.mass: value"),

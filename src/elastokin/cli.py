@@ -52,12 +52,19 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("-o", "--output", required=True, help="netCDF file to write")
 
     modes = sub.add_parser("modes", parents=[overrides],
-                           help="print the lowest natural frequencies")
+                           help="print the lowest natural frequencies (and write the mode "
+                                "shapes)")
     modes.add_argument("config", help="case configuration (YAML)")
     modes.add_argument("--time", type=float, nargs="+", default=[0.0], metavar="T",
                        help="instants along the trajectory, s (default 0)")
     modes.add_argument("-n", "--n-modes", type=int, default=None,
                        help="number of modes (default: modal.n_modes of the configuration)")
+    modes.add_argument("-o", "--output", default=None,
+                       help="netCDF file of the frequencies, normalised mode shapes, modal "
+                            "masses, kinetic-energy shares and the robot's geometry")
+    modes.add_argument("--vtk", default=None, metavar="FILE",
+                       help="VTK file (.vtu or .vtk) of the robot's mesh and its mode shapes "
+                            "for ParaView (one --time instant)")
     return parser
 
 
@@ -91,9 +98,23 @@ def _run(args) -> None:
 
 
 def _modes(args) -> None:
+    from .io.atomic import check_output_path
+    from .io.netcdf import write_dataset
     from .model.config import load_case
-    from .solve.case import build_assembler, frequencies_at, limb_kinematics, nominal_motion
+    from .solve.case import frequencies_at
+    from .solve.shapes import instantaneous_structures, modal_analysis, to_modes_dataset
 
+    # the output paths first: the modes are never lost to an unwritable path after the work
+    if args.output is not None:
+        check_output_path(args.output, protect=[args.config])
+    if args.vtk is not None:
+        from .present.vtk import check_vtk_path
+
+        check_output_path(args.vtk, protect=[args.config], option="--vtk")
+        check_vtk_path(args.vtk)
+        if len(args.time) != 1:
+            raise ElastokinError(f"--vtk: expected one --time instant (a VTK file holds one "
+                                 f"pose), got {len(args.time)}")
     if args.n_modes is not None and args.n_modes < 1:
         raise ElastokinError(f"--n-modes: expected a number of modes >= 1, got {args.n_modes}")
     with warnings.catch_warnings(record=True) as caught:
@@ -106,15 +127,28 @@ def _modes(args) -> None:
     if bad.size:
         raise ElastokinError(f"--time: expected instants in [0, {case.trajectory.duration:g}] s, "
                              f"got {bad[0]:g}")
-    poses = nominal_motion(case, times)
-    assembler = build_assembler(case, poses, limb_kinematics(case, poses)[0])
+    structures = instantaneous_structures(case, times)
+    assembler = structures[2]
     if not 1 <= n_modes <= assembler.n_dof:
         raise ElastokinError(f"--n-modes: expected 1…{assembler.n_dof}, got {n_modes}")
-    freq = frequencies_at(assembler, range(len(times)), n_modes, times)
+    written = []
+    if args.output is None and args.vtk is None:
+        freq = frequencies_at(assembler, range(len(times)), n_modes, times)
+    else:
+        ds = to_modes_dataset(case, modal_analysis(case, times, n_modes, structures))
+        freq = ds["natural_frequency"].values
+        if args.output is not None:
+            written.append(write_dataset(ds, args.output))
+        if args.vtk is not None:
+            from .present.vtk import write_vtk
+
+            written.append(write_vtk(ds, args.vtk))
     print(f"natural frequencies of {case.name!r}, Hz ({assembler.n_dof} DOF)")
     print("mode " + "".join(f"{f't = {t:g} s':>14}" for t in times))
     for i in range(n_modes):
         print(f"{i + 1:4d} " + "".join(f"{f:14.3f}" for f in freq[:, i]))
+    for path in written:
+        print(f"-> {path}")
 
 
 def main(argv: list[str] | None = None) -> int:

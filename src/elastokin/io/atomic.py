@@ -12,10 +12,11 @@ from pathlib import Path
 from ..errors import OutputPathError
 
 
-def check_output_path(path, protect=()) -> Path:
+def check_output_path(path, protect=(), option: str = "-o") -> Path:
     """Refuse, before any work, an output path that cannot take a file: empty, an existing
     directory, a device, pipe or socket, one of the files ``protect`` (the inputs), under a
     folder that is missing or not a folder, or in a folder this process cannot write in.
+    ``option`` names the command-line option in the message.
 
     Raises
     ------
@@ -23,33 +24,33 @@ def check_output_path(path, protect=()) -> Path:
         One line naming the path and what is wrong with it.
     """
     if path is None or not str(path).strip():
-        raise OutputPathError(f"-o: expected a file path, got {str(path or '')!r}")
+        raise OutputPathError(f"{option}: expected a file path, got {str(path or '')!r}")
     path = Path(path)
     if path.exists():
         mode = path.stat().st_mode
         if stat.S_ISDIR(mode):
-            raise OutputPathError(f"-o: {str(path)!r} is a directory; expected a file path")
+            raise OutputPathError(f"{option}: {str(path)!r} is a directory; expected a file path")
         if not stat.S_ISREG(mode):
-            raise OutputPathError(f"-o: {str(path)!r} is not a regular file (a device, a pipe or "
-                                  "a socket); expected a file path")
+            raise OutputPathError(f"{option}: {str(path)!r} is not a regular file (a device, a "
+                                  "pipe or a socket); expected a file path")
         for other in protect:
             if Path(other).exists() and os.path.samefile(path, other):
-                raise OutputPathError(f"-o: {str(path)!r} is the configuration file itself; "
+                raise OutputPathError(f"{option}: {str(path)!r} is the configuration file itself; "
                                       "expected another file")
     parent = path.parent
     if not parent.exists():
         missing = next(p for p in [parent, *parent.parents] if p.exists())
         if not missing.is_dir():
-            raise OutputPathError(f"-o: {str(missing)!r} is a file, not a folder; expected a "
+            raise OutputPathError(f"{option}: {str(missing)!r} is a file, not a folder; expected a "
                                   "path in a folder")
-        raise OutputPathError(f"-o: the folder {str(parent)!r} does not exist")
+        raise OutputPathError(f"{option}: the folder {str(parent)!r} does not exist")
     if not parent.is_dir():
-        raise OutputPathError(f"-o: {str(parent)!r} is a file, not a folder; expected a path in "
-                              "a folder")
+        raise OutputPathError(f"{option}: {str(parent)!r} is a file, not a folder; expected a "
+                              "path in a folder")
     try:
         fd, probe = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".probe", dir=parent)
     except OSError as exc:
-        raise OutputPathError(f"-o: cannot write in the folder {str(parent)!r} "
+        raise OutputPathError(f"{option}: cannot write in the folder {str(parent)!r} "
                               f"({exc.strerror or exc})") from None
     os.close(fd)
     os.unlink(probe)
