@@ -151,7 +151,8 @@ def test_import_elastokin_loads_no_numerical_library():
 
 
 def test_the_figures_load_no_model_and_no_solver():
-    loaded = _loaded_after("import elastokin.present.figures, elastokin.present.validation_figures")
+    loaded = _loaded_after("import elastokin.present.figures, elastokin.present.validation_figures, "
+                           "elastokin.present.robot, elastokin.present.vtk")
     solver = [m for m in loaded if m.startswith(("elastokin.model", "elastokin.fe",
                                                  "elastokin.solve", "elastokin.validation"))]
     assert not solver
