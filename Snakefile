@@ -21,6 +21,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/workspace.smk"
+include: "workflow/rules/modes.smk"
 include: "workflow/rules/report.smk"
 
 

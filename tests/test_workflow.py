@@ -62,6 +62,8 @@ def test_every_expected_file_exists(tiny):
                  results / "figures" / "sensitivity.png", results / "figures" / "sensitivity.svg"]
     expected += [results / "workspace" / "map.nc", results / "figures" / "workspace_map.png",
                  results / "figures" / "workspace_map.svg"]
+    expected += [results / "modes" / "base.nc", results / "figures" / "mode_shapes.png",
+                 results / "figures" / "mode_shapes.svg"]
     missing = [str(p.relative_to(workdir)) for p in expected if not p.is_file()]
     assert not missing
     # base, one more mass, one more link material, and the sensitivity sample's 8 x (2 + 2)
@@ -99,8 +101,9 @@ def test_report_holds_every_figure_and_the_claims(tiny):
     for name in VALIDATION_FIGURES:
         assert f'id="validation_{name}"' in html
     assert html.count('src="data:image/png;base64,') == len(study.figures) + len(
-        VALIDATION_FIGURES) + 2         # and the sensitivity and workspace figures
+        VALIDATION_FIGURES) + 3         # and the sensitivity, workspace and mode-shape figures
     assert 'id="sensitivity"' in html and 'id="workspace"' in html
+    assert 'id="robot-modes"' in html and 'id="mode_shapes"' in html
     assert not re.search(r'(src|href)="(https?:)?//', html)  # self-contained
     assert 'id="claims"' in html
     for verdict in ("reproduced", "not tested"):

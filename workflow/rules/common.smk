@@ -125,7 +125,8 @@ WORKSPACE_TARGETS = (
 
 def all_targets():
     """Everything `snakemake` builds by default: every case, sweep, table, figure, the
-    validation datasets and figures (VALIDATION_TARGETS, validation.smk), the report."""
+    validation datasets and figures (VALIDATION_TARGETS, validation.smk), the base case's
+    modes and their figure (MODES_TARGETS, modes.smk), the report."""
     return [
         *(case_path(name) for name in STUDY.cases),
         *expand("results/sweeps/{sweep}.nc", sweep=STUDY.sweeps),
@@ -137,6 +138,7 @@ def all_targets():
         *VALIDATION_TARGETS,
         *SENSITIVITY_TARGETS,
         *WORKSPACE_TARGETS,
+        *MODES_TARGETS,
         "results/report/report.html",
         "results/report/report.pdf",
     ]

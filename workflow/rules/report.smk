@@ -19,6 +19,8 @@ rule report:
         sensitivity_figure=SENSITIVITY_TARGETS[2:3],
         workspace=WORKSPACE_TARGETS[:1],
         workspace_figure=WORKSPACE_TARGETS[1:2],
+        modes=MODES_DATA,
+        modes_figure=MODES_FIGURE,
     output:
         html="results/report/report.html",
         pdf="results/report/report.pdf",

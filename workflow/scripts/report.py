@@ -18,6 +18,7 @@ with logged(smk.log[0]):
     workspace = None
     if smk.input.workspace:
         workspace = {"dataset": smk.input.workspace[0], "figure": smk.input.workspace_figure[0]}
+    modes = {"dataset": smk.input.modes, "figure": smk.input.modes_figure}
     write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
                  figures, smk.output.html, smk.output.pdf, validation=validation,
-                 sensitivity=sensitivity, workspace=workspace)
+                 sensitivity=sensitivity, workspace=workspace, modes=modes)

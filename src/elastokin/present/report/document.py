@@ -24,6 +24,7 @@ from ...io.tables import read_table
 from ...model.settings import load_yaml
 from ...provenance import source_digest, versions
 from ...quantities import format_quantity
+from .modes import modes_context
 from .tables import (
     configuration_rows,
     fmt,
@@ -116,9 +117,9 @@ def workspace_context(workspace: dict | None) -> dict | None:
 
 def build_context(meta: dict, base_case, table, claims: list[dict], figures: dict,
                   validation: dict | None = None, sensitivity: dict | None = None,
-                  workspace: dict | None = None) -> dict:
+                  workspace: dict | None = None, modes: dict | None = None) -> dict:
     """Everything the template shows, as plain data (``validation``: see
-    :func:`validation_context`)."""
+    :func:`validation_context`; ``modes``: see :func:`modes_context`)."""
     ds = read_dataset(base_case) if isinstance(base_case, (str, os.PathLike)) else base_case
     settings = load_yaml(ds.attrs["configuration"])
     if isinstance(table, (str, os.PathLike)):
@@ -171,6 +172,7 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
         "validation": validation_context(validation),
         "sensitivity": sensitivity_context(sensitivity),
         "workspace": workspace_context(workspace),
+        "modes": modes_context(modes),
     }
 
 
@@ -203,7 +205,7 @@ def write_pdf(html: str, path) -> Path:
 def write_report(meta: dict, base_case, table, claims, figures: dict, html_path, pdf_path=None,
                  template=None, validation: dict | None = None,
                  sensitivity: dict | None = None,
-                 workspace: dict | None = None) -> dict[str, Path]:
+                 workspace: dict | None = None, modes: dict | None = None) -> dict[str, Path]:
     """Write the report as HTML (and PDF).
 
     Parameters
@@ -222,12 +224,15 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
     validation
         The validation chapter's datasets and figures (:func:`validation_context`); without
         it the report has no validation chapter.
+    modes
+        The base case's modes dataset and its figure (:func:`modes_context`); without it the
+        report has no section on the robot's modes.
     """
     if isinstance(claims, (str, os.PathLike)):
         claims = json.loads(Path(claims).read_text())
     claims = [c if isinstance(c, dict) else c.as_dict() for c in claims]
     html = render_html(build_context(meta, base_case, table, claims, figures, validation,
-                                     sensitivity, workspace), template)
+                                     sensitivity, workspace, modes), template)
     out = {"html": atomic_write(Path(html_path), lambda tmp: Path(tmp).write_text(html))}
     if pdf_path is not None:
         out["pdf"] = write_pdf(html, pdf_path)
