@@ -22,6 +22,8 @@ rule report:
         workspace_figure=WORKSPACE_TARGETS[1:2],
         optimisation=OPTIMISATION_TARGETS[:2],
         optimisation_figure=OPTIMISATION_TARGETS[2:3],
+        modes=MODES_DATA,
+        modes_figure=MODES_FIGURE,
     output:
         html="results/report/report.html",
         pdf="results/report/report.pdf",

@@ -23,7 +23,8 @@ with logged(smk.log[0]):
         optimisation = {"dataset": smk.input.optimisation[0],
                         "optimum": smk.input.optimisation[1],
                         "figure": smk.input.optimisation_figure[0]}
+    modes = {"dataset": smk.input.modes, "figure": smk.input.modes_figure}
     write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
                  figures, smk.output.html, smk.output.pdf, validation=validation,
                  sensitivity=sensitivity, workspace=workspace,
-                 optimisation=optimisation, readings=smk.input.readings)
+                 optimisation=optimisation, readings=smk.input.readings, modes=modes)

@@ -24,6 +24,7 @@ from ...io.tables import read_table
 from ...model.settings import load_yaml
 from ...provenance import source_digest, versions
 from ...quantities import format_quantity
+from .modes import modes_context
 from .tables import (
     configuration_rows,
     fmt,
@@ -215,9 +216,9 @@ def readings_context(readings, meta: dict) -> list[dict] | None:
 def build_context(meta: dict, base_case, table, claims: list[dict], figures: dict,
                   validation: dict | None = None, sensitivity: dict | None = None,
                   workspace: dict | None = None, optimisation: dict | None = None,
-                  readings=None) -> dict:
+                  readings=None, modes: dict | None = None) -> dict:
     """Everything the template shows, as plain data (``validation``: see
-    :func:`validation_context`)."""
+    :func:`validation_context`; ``modes``: see :func:`modes_context`)."""
     ds = read_dataset(base_case) if isinstance(base_case, (str, os.PathLike)) else base_case
     settings = load_yaml(ds.attrs["configuration"])
     if isinstance(table, (str, os.PathLike)):
@@ -274,6 +275,7 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
         "optimisation": optimisation_context(optimisation, ds),
         "regime": regime_context(ds, settings),
         "readings": readings_context(readings, meta),
+        "modes": modes_context(modes),
     }
 
 
@@ -307,7 +309,8 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
                  template=None, validation: dict | None = None,
                  sensitivity: dict | None = None,
                  workspace: dict | None = None,
-                 optimisation: dict | None = None, readings=None) -> dict[str, Path]:
+                 optimisation: dict | None = None, readings=None,
+                 modes: dict | None = None) -> dict[str, Path]:
     """Write the report as HTML (and PDF).
 
     Parameters
@@ -326,13 +329,16 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
     validation
         The validation chapter's datasets and figures (:func:`validation_context`); without
         it the report has no validation chapter.
+    modes
+        The base case's modes dataset and its figure (:func:`modes_context`); without it the
+        report has no section on the robot's modes.
     """
     if isinstance(claims, (str, os.PathLike)):
         claims = json.loads(Path(claims).read_text())
     claims = [c if isinstance(c, dict) else c.as_dict() for c in claims]
     html = render_html(build_context(meta, base_case, table, claims, figures, validation,
-                                     sensitivity, workspace, optimisation, readings),
-                       template)
+                                     sensitivity, workspace, optimisation, readings,
+                                     modes), template)
     out = {"html": atomic_write(Path(html_path), lambda tmp: Path(tmp).write_text(html))}
     if pdf_path is not None:
         out["pdf"] = write_pdf(html, pdf_path)
