@@ -37,7 +37,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from ..model.spatial import cross
-from . import elements
+from . import elements, geometric
 from .arrow import half_bandwidth, lower_band
 from .elements import BeamProperties
 from .recovery import strain_recovery
@@ -84,6 +84,11 @@ class LinkModel:
     def tables(self) -> SolverTables:
         """The link's reference data for the solver kernels (built once per link model)."""
         return solver_tables(self)
+
+    @cached_property
+    def geometric(self) -> GeometricTables:
+        """The link's geometric-stiffness data for the solver (built once per link model)."""
+        return geometric_tables(self)
 
     @cached_property
     def sparse(self) -> dict:
@@ -349,3 +354,54 @@ def solver_tables(link: LinkModel) -> SolverTables:
         stack=np.concatenate([stack_K, stack_M]), order=order,
         M_band=lower_band(M_o, w_o), K_band=lower_band(K_o, w_o),
         free_position=position[f].astype(np.int64), tip_position=position[c].astype(np.int64))
+
+
+@dataclass(frozen=True, eq=False)
+class GeometricTables:
+    """The geometric stiffness of a link whose elements carry axial forces P_e (one per element):
+    K_G = Σ_e P_e Σ_p L_e^p G_{e,p} (:mod:`elastokin.fe.geometric`).
+
+    For :meth:`elastokin.fe.system.SystemAssembler.combined`: ``stack`` (n_e P_G, n_cols), row
+    e P_G + p the blocks of G_{e,p} flattened like :attr:`SolverTables.stack` (same band
+    ``w``), ``powers`` (P_G,) the exponents; the weight of a row at an instant is P_e L_e^p.
+    For the products of the energy balance: the reference element matrix ``Gr``, the
+    exponents ``exponent`` of its scale g_i = L^exponent_i, and ``element_position``
+    (n_e, 2n), the position of each element DOF in the kernel order of
+    :attr:`SolverTables.order`.
+    """
+
+    powers: np.ndarray
+    stack: np.ndarray
+    Gr: np.ndarray
+    exponent: np.ndarray
+    element_position: np.ndarray
+
+
+def geometric_tables(link: LinkModel) -> GeometricTables:
+    """Build the :class:`GeometricTables` of a link (prefer the cached
+    :attr:`LinkModel.geometric`)."""
+    tables = link.tables
+    Gr = geometric.reference_geometric_matrix(link.kind)
+    exponent = geometric.geometric_exponents(link.kind)
+    dpn, n_el = link.dofs_per_node, 2 * link.dofs_per_node
+    powers = np.unique((exponent[:, None] + exponent[None, :])[Gr != 0])
+    f, c, w = link.free, link.tip, tables.w
+    rows = []
+    for e in range(link.n_elements):
+        idx = np.arange(e * dpn, e * dpn + n_el)
+        G = np.zeros((link.n_dof, link.n_dof))
+        G[np.ix_(idx, idx)] = Gr
+        X = np.zeros_like(G)
+        X[np.ix_(idx, idx)] = exponent[:, None] + exponent[None, :]
+        if half_bandwidth(G[np.ix_(f, f)]) > w:
+            raise AssertionError("the geometric stiffness is wider than the elastic band")
+        for p in powers:
+            A = np.where(X == p, G, 0.0)
+            rows.append(np.concatenate([lower_band(A[np.ix_(f, f)], w).ravel(),
+                                        A[np.ix_(f, c)].ravel(), A[np.ix_(c, c)].ravel()]))
+    position = np.argsort(tables.order)
+    element_position = np.array([position[e * dpn + np.arange(n_el)]
+                                 for e in range(link.n_elements)], dtype=np.int64)
+    return GeometricTables(powers=_read_only(powers), stack=_read_only(np.array(rows)),
+                           Gr=Gr, exponent=exponent,
+                           element_position=_read_only(element_position))

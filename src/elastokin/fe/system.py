@@ -15,7 +15,7 @@ from functools import cached_property
 
 import numpy as np
 
-from . import elements
+from . import elements, geometric
 from .arrow import ArrowMatrix, BandedArrow
 from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory
 
@@ -30,10 +30,16 @@ class KernelArrays:
     (n_t, n_l, P) and ``is_mass`` (P,) that weight the power ``stack``, the free-block size
     ``n_f`` and half-bandwidth ``w``, the tip ``transfer`` (n_t, n_l, 3, 6), the
     ``platform_mass`` (n_t, 6, 6), the scale vectors ``t``, ``s`` (n_t, n_l, N), and the link's
-    kernel ``order``, ``M_band``, ``K_band``, ``free`` and ``tip`` positions."""
+    kernel ``order``, ``M_band``, ``K_band``, ``free`` and ``tip`` positions. With geometric
+    stiffness: ``is_geometric`` (P,) marks the power columns of K_G (they are not in the
+    Rayleigh damping), ``axial_force`` (n_t, n_l, n_e) the element forces (shape (0, 0, 0)
+    without), ``element_length`` (n_t, n_l) and the element data of
+    :class:`~elastokin.fe.assembly.GeometricTables` (``Gr``, ``geometric_exponent``,
+    ``element_position``)."""
 
     length_powers: np.ndarray
     is_mass: np.ndarray
+    is_geometric: np.ndarray
     stack: np.ndarray
     n_f: int
     w: int
@@ -46,13 +52,26 @@ class KernelArrays:
     K_band: np.ndarray
     free: np.ndarray
     tip: np.ndarray
+    axial_force: np.ndarray
+    element_length: np.ndarray
+    Gr: np.ndarray
+    geometric_exponent: np.ndarray
+    element_position: np.ndarray
 
 
 class SystemAssembler:
     """Builds M_q, K_q (as :class:`ArrowMatrix` or :class:`BandedArrow`) and Q_q at any instant
-    of a structure history."""
+    of a structure history.
 
-    def __init__(self, link: LinkModel, structure: StructureHistory):
+    With ``axial_force`` (n_t, n_l, n_e), N, tension positive, the stiffness K_q includes the
+    geometric stiffness K_G of the elements under those forces (:mod:`elastokin.fe.geometric`):
+    its terms P_e L_e^p are further columns of the length powers that weight the stacked
+    blocks (:attr:`~elastokin.fe.assembly.LinkModel.geometric`). The Rayleigh damping stays
+    C_q = a M_q + b K_q of the elastic stiffness (:class:`KedStep`).
+    """
+
+    def __init__(self, link: LinkModel, structure: StructureHistory,
+                 axial_force: np.ndarray | None = None):
         self.link = link
         self.structure = structure
         self._tables = link.tables
@@ -63,9 +82,29 @@ class SystemAssembler:
         self._t, self._s = link.tiled(t[..., :dpn]), link.tiled(s[..., :dpn])
         # and the powers of the element length that weight the stacked reference blocks
         self._length_powers = structure.element_length[..., None] ** self._tables.powers
+        self._stack, self._is_mass = self._tables.stack, self._tables.is_mass
+        self._is_geometric = np.zeros(self._tables.powers.size)
+        self.axial_force = None
+        if axial_force is not None:
+            self._add_geometric(np.asarray(axial_force, dtype=float))
         # contiguous arrays for the kernels
         self._transfer = np.ascontiguousarray(structure.transfer, dtype=float)
         self._platform_mass = np.ascontiguousarray(structure.platform_mass, dtype=float)
+
+    def _add_geometric(self, axial_force: np.ndarray) -> None:
+        Le = self.structure.element_length
+        expected = Le.shape + (self.link.n_elements,)
+        if axial_force.shape != expected:
+            raise ValueError(f"axial_force: expected shape {expected}, got {axial_force.shape}")
+        geo = self.link.geometric
+        self.axial_force = axial_force
+        terms = axial_force[..., None] * Le[..., None, None] ** geo.powers
+        self._length_powers = np.concatenate(
+            [self._length_powers, terms.reshape(*Le.shape, -1)], axis=-1)
+        self._stack = np.concatenate([self._stack, geo.stack])
+        n_g = geo.stack.shape[0]
+        self._is_mass = np.concatenate([self._is_mass, np.zeros(n_g)])
+        self._is_geometric = np.concatenate([self._is_geometric, np.ones(n_g)])
 
     @property
     def n_dof(self) -> int:
@@ -77,14 +116,21 @@ class SystemAssembler:
         """The arrays that the compiled whole-trajectory kernels read
         (:mod:`elastokin.solve.compiled`), contiguous, gathered once per assembler."""
         tables = self._tables
+        geo = self.link.geometric
         c = np.ascontiguousarray
+        axial = np.zeros((0, 0, 0)) if self.axial_force is None else self.axial_force
         return KernelArrays(
             length_powers=c(self._length_powers, dtype=float),
-            is_mass=c(tables.is_mass, dtype=float), stack=c(tables.stack, dtype=float),
+            is_mass=c(self._is_mass, dtype=float), is_geometric=c(self._is_geometric, float),
+            stack=c(self._stack, dtype=float),
             n_f=int(self.link.free.size), w=int(tables.w), transfer=self._transfer,
             platform_mass=self._platform_mass, t=c(self._t, dtype=float),
             s=c(self._s, dtype=float), order=tables.order, M_band=tables.M_band,
-            K_band=tables.K_band, free=tables.free_position, tip=tables.tip_position)
+            K_band=tables.K_band, free=tables.free_position, tip=tables.tip_position,
+            axial_force=c(axial, dtype=float),
+            element_length=c(self.structure.element_length, dtype=float),
+            Gr=c(geo.Gr, dtype=float), geometric_exponent=c(geo.exponent, dtype=float),
+            element_position=geo.element_position)
 
     def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""
@@ -108,15 +154,20 @@ class SystemAssembler:
         K = self._arrow(self._K, s, T, np.zeros((6, 6)))
         return M, K
 
-    def combined(self, k: int, c_mass: float, c_stiffness: float) -> BandedArrow:
-        """c_mass M_q + c_stiffness K_q at instant k, with banded bodies, from one product of
-        the length powers with the stacked reference blocks (see the module notes)."""
+    def combined(self, k: int, c_mass: float, c_stiffness: float,
+                 c_geometric: float | None = None) -> BandedArrow:
+        """c_mass M_q + c_stiffness K_e + c_geometric K_G at instant k (K_q = K_e + K_G; by
+        default c_geometric = c_stiffness), with banded bodies, from one product of the length
+        powers with the stacked reference blocks (see the module notes)."""
         from . import link_kernels
 
         tables = self._tables
-        weights = self._length_powers[k] * (c_stiffness + (c_mass - c_stiffness) * tables.is_mass)
+        of_powers = c_stiffness + (c_mass - c_stiffness) * self._is_mass
+        if self.axial_force is not None and c_geometric is not None:
+            of_powers = np.where(self._is_geometric > 0, c_geometric, of_powers)
+        weights = self._length_powers[k] * of_powers
         head, coupling, band = link_kernels.tip_blocks_to_arrow(
-            weights @ tables.stack, self.link.free.size, tables.w, self._transfer[k],
+            weights @ self._stack, self.link.free.size, tables.w, self._transfer[k],
             c_mass * self._platform_mass[k])
         return BandedArrow(head, coupling, band)
 
@@ -152,10 +203,42 @@ class SystemAssembler:
         return KedStep(self, k, damping, self.load(k) if load is None else load)
 
     def link_matrices(self, k: int) -> tuple[np.ndarray, np.ndarray]:
-        """Full-link (M, K), each (n_l, N, N), local frames, at instant k (before constraints)."""
+        """Full-link (M, K), each (n_l, N, N), local frames, at instant k (before constraints);
+        K includes the geometric stiffness if the assembler has axial forces."""
         t, s = self.scales(k)
-        return (t[:, :, None] * self.link.M_hat * t[:, None, :],
-                s[:, :, None] * self.link.K_hat * s[:, None, :])
+        K = s[:, :, None] * self.link.K_hat * s[:, None, :]
+        if self.axial_force is not None:
+            dpn = self.link.dofs_per_node
+            Le = self.structure.element_length[k]
+            KG = geometric.geometric_matrix(self.link.kind, self.axial_force[k], Le[:, None])
+            for e in range(self.link.n_elements):
+                idx = slice(e * dpn, (e + 2) * dpn)
+                K[:, idx, idx] += KG[:, e]
+        return t[:, :, None] * self.link.M_hat * t[:, None, :], K
+
+    def geometric_link_product(self, zeta: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """K_G,m ζ_m of every link at instants k: zeta (len(k), n_l, N) full link vectors, the
+        same shape back; zero without axial forces. Element by element, never forming K_G."""
+        out = np.zeros_like(zeta, dtype=float)
+        if self.axial_force is None:
+            return out
+        dpn = self.link.dofs_per_node
+        geo = self.link.geometric
+        g = self.structure.element_length[k][..., None] ** geo.exponent    # (len(k), n_l, 2n)
+        for e in range(self.link.n_elements):
+            idx = slice(e * dpn, (e + 2) * dpn)
+            P = self.axial_force[k, :, e][..., None]
+            out[..., idx] += P * g * ((g * zeta[..., idx]) @ geo.Gr.T)
+        return out
+
+    def geometric_product(self, q: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """K_G,q q at instants k: q (len(k), n_dof), rows (len(k), n_dof) (zero without axial
+        forces), through the links like :meth:`product`."""
+        k = np.asarray(k)
+        y = self.geometric_link_product(self.link_dofs(q, k), k)
+        T = self.structure.transfer[k]
+        head = np.einsum("tkai,tka->ti", T, y[:, :, self.link.tip])
+        return np.concatenate([head, y[:, :, self.link.free].reshape(len(k), -1)], axis=1)
 
     def link_loads(self, k: int, mass_scale: np.ndarray | None = None) -> np.ndarray:
         """Full-link consistent loads (n_l, N) at instant k: gravity and the rigid-body inertia
@@ -189,12 +272,15 @@ class SystemAssembler:
         pick = (lambda a: a) if every else (lambda a: a[k])   # a whole history: no copies
         tables = self._tables
         mass = which == "M"
-        return link_kernels.link_product_along(
+        out = link_kernels.link_product_along(
             pick(self._t if mass else self._s), tables.order,
             tables.M_band if mass else tables.K_band, tables.free_position,
             tables.tip_position, pick(self._transfer),
             pick(self._platform_mass) if mass else np.zeros((0, 6, 6)),
             np.ascontiguousarray(q, dtype=float))
+        if not mass and self.axial_force is not None:
+            out += self.geometric_product(np.asarray(q, dtype=float), k)
+        return out
 
     def link_dofs(self, q: np.ndarray, k: np.ndarray) -> np.ndarray:
         """Full link vectors ζ (len(k), n_l, N) from system vectors q (len(k), n_dof) at instants k."""
@@ -244,8 +330,9 @@ class KedStep:
         self.a, self.b = (0.0, 0.0) if damping is None else (damping.a, damping.b)
 
     def effective(self, c_mass: float, c_damping: float, c_stiffness: float) -> BandedArrow:
+        # the Rayleigh damping is of the elastic stiffness: K_G enters with c_stiffness only
         return self.asm.combined(self.k, c_mass + c_damping * self.a,
-                                 c_stiffness + c_damping * self.b)
+                                 c_stiffness + c_damping * self.b, c_stiffness)
 
     def apply(self, x_mass, x_damping, x_stiffness) -> np.ndarray:
         from . import link_kernels
@@ -256,7 +343,10 @@ class KedStep:
         xk = zero if x_stiffness is None else np.ascontiguousarray(x_stiffness, dtype=float)
         asm, k = self.asm, self.k
         tables = asm._tables
-        return link_kernels.link_products(asm._t[k], asm._s[k], tables.order, tables.M_band,
-                                     tables.K_band, tables.free_position, tables.tip_position,
-                                     asm._transfer[k], asm._platform_mass[k], xm, xd, xk,
-                                     self.a, self.b)
+        y = link_kernels.link_products(asm._t[k], asm._s[k], tables.order, tables.M_band,
+                                       tables.K_band, tables.free_position, tables.tip_position,
+                                       asm._transfer[k], asm._platform_mass[k], xm, xd, xk,
+                                       self.a, self.b)
+        if asm.axial_force is not None and x_stiffness is not None:
+            y = y + asm.geometric_product(xk[None], np.array([k]))[0]
+        return y

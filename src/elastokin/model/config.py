@@ -71,6 +71,17 @@ class Modal:
     n_instants: int
 
 
+@dataclass(frozen=True)
+class ModelOptions:
+    """Model options beyond the paper (case key ``model``); the defaults are the paper's model.
+
+    ``geometric_stiffness``: each link is stiffened (tension) or softened (compression) by its
+    axial force of the nominal loads along the path (docs/model.md §7.3).
+    """
+
+    geometric_stiffness: bool = False
+
+
 @dataclass(frozen=True, eq=False)
 class Case:
     """A validated case: the mechanism (model) and how to analyse it.
@@ -88,6 +99,7 @@ class Case:
     modal: Modal
     stress_formula: StressFormula
     settings: dict
+    model: ModelOptions = ModelOptions()
 
     @property
     def text(self) -> str:
@@ -311,4 +323,5 @@ def build_case(settings: dict) -> Case:
         modal=Modal(**settings["modal"]),
         stress_formula=settings["stress"]["formula"],
         settings=settings,
+        model=ModelOptions(**settings.get("model", {})),
     )

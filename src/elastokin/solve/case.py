@@ -74,7 +74,14 @@ def build_assembler(case: Case, poses, kin) -> SystemAssembler:
     mech, disc = case.mechanism, case.discretization
     props = beam_properties(mech.link_material, mech.section)
     link = link_model(disc.element, disc.elements_per_link, props, disc.stations_per_element)
-    return SystemAssembler(link, structure_history(link, mech, poses, kin))
+    structure = structure_history(link, mech, poses, kin)
+    assembler = SystemAssembler(link, structure)
+    if case.model.geometric_stiffness:
+        from .prestress import static_axial_forces
+
+        # the links' axial forces of the nominal loads, instant by instant (docs/model.md §7.3)
+        assembler = SystemAssembler(link, structure, static_axial_forces(assembler))
+    return assembler
 
 
 def frequencies_at(assembler: SystemAssembler, instants, n_modes: int, time) -> np.ndarray:

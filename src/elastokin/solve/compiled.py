@@ -80,6 +80,30 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
 
 
 @njit(cache=True)
+def static_states(loads, length_powers, weights_of_powers, stack, n_f, w, transfer):
+    """The quasi-static states K_q(t_k)⁻¹ Q_q(t_k) at every instant, (n_t, n_dof), with the
+    stiffness of the powers weighted by ``weights_of_powers`` (1 for the stiffness powers, 0
+    for the mass powers). Returns (states, 0) or (states, 1 + k) at the first instant k whose
+    stiffness is not positive definite."""
+    n_t, n = loads.shape
+    n_l, P = length_powers.shape[1], length_powers.shape[2]
+    weights = np.empty((n_l, P))
+    zero = np.zeros((6, 6))
+    U = np.zeros((n_t, n))
+    for k in range(n_t):
+        for m in range(n_l):
+            for p in range(P):
+                weights[m, p] = length_powers[k, m, p] * weights_of_powers[p]
+        blocks = np.dot(weights, stack)
+        head, coupling, band = tip_blocks_to_arrow(blocks, n_f, w, transfer[k], zero)
+        x, status = arrow_factor_solve(head, coupling, band, loads[k])
+        if status:
+            return U, 1 + k
+        U[k] = x
+    return U, 0
+
+
+@njit(cache=True)
 def _product(scale, order, band, free, tip, T, x, z, y, out):
     """out = Σ_links Gᵀ diag(c) Â diag(c) G x for one instant (the link part of A_q x)."""
     n_l, N = scale.shape
@@ -120,6 +144,35 @@ def _quadratic(scale, order, band, free, tip, T, x, z) -> float:
 
 
 @njit(cache=True)
+def _geometric(P, L, Gr, gexp, pos, free, tip, T, x, z, y, out) -> float:
+    """out += Σ_links Gᵀ K_G,m G x for one instant, element by element (P (n_l, n_e) the
+    element forces, L (n_l,) the element lengths, the element data of
+    :class:`~elastokin.fe.assembly.GeometricTables`); returns xᵀ K_G,q x."""
+    n_l, N = P.shape[0], z.size
+    n_e, n_el = pos.shape
+    n_f = free.size
+    g = np.empty(n_el)
+    total = 0.0
+    for m in range(n_l):
+        off = 6 + m * n_f
+        _gather_link(x, off, free, tip, T[m], z)
+        for i in range(N):
+            y[i] = 0.0
+        for i in range(n_el):
+            g[i] = L[m] ** gexp[i]
+        for e in range(n_e):
+            for i in range(n_el):
+                acc = 0.0
+                for j in range(n_el):
+                    acc += Gr[i, j] * g[j] * z[pos[e, j]]
+                y[pos[e, i]] += P[m, e] * g[i] * acc
+        for i in range(N):
+            total += z[i] * y[i]
+        _scatter_link(y, off, free, tip, T[m], out)
+    return total
+
+
+@njit(cache=True)
 def _platform_quadratic(M0, x) -> float:
     acc = 0.0
     for i in range(6):
@@ -147,7 +200,7 @@ def _dot(x, y):
 
 @njit(cache=True)
 def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfer,
-                 platform_mass, ray_a, ray_b):
+                 platform_mass, ray_a, ray_b, axial, length, Gr, gexp, pos):
     """The per-instant terms of the energy balance in one pass over the history.
 
     Returns ``terms`` (n_t, 6): kinetic ½ u̇ᵀMu̇, strain ½ uᵀKu, the dissipated work of the step
@@ -155,7 +208,12 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
     previous state under this instant's matrices, ½ u̇_{k−1}ᵀ M_k u̇_{k−1} + ½ u_{k−1}ᵀ K_k u_{k−1},
     the energy of this state under the previous instant's matrices, and the relative residual
     |M ü + C u̇ + K u − Q| / max(|M ü|, |C u̇|, |K u|, |Q|) of the equations of motion.
+
+    K is K_e + K_G when ``axial`` (n_t, n_l, n_e) holds element forces (shape (0, 0, 0): no
+    geometric stiffness); the damping C = a M + b K_e is of the elastic stiffness.
     """
+    geometric = axial.shape[0] > 0
+    sink = np.empty(U.shape[1])
     n_t, n = U.shape
     N = t.shape[2]
     z = np.empty(N)
@@ -176,6 +234,8 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
         _product(t[k], order, M_band, free, tip, T, A[k], z, y, MA)
         _platform(M0, A[k], MA)
         _product(s[k], order, K_band, free, tip, T, U[k], z, y, KU)
+        if geometric:
+            _geometric(axial[k], length[k], Gr, gexp, pos, free, tip, T, U[k], z, y, KU)
         if ray_b != 0.0:
             _product(s[k], order, K_band, free, tip, T, V[k], z, y, KV)
         else:
@@ -198,10 +258,16 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
             terms[k, 3] = 0.5 * (_quadratic(t[k], order, M_band, free, tip, T, V[k - 1], z)
                                  + _platform_quadratic(M0, V[k - 1])
                                  + _quadratic(s[k], order, K_band, free, tip, T, U[k - 1], z))
+            if geometric:
+                terms[k, 3] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free, tip,
+                                                T, U[k - 1], z, y, sink)
         if k + 1 < n_t:
             terms[k + 1, 4] = 0.5 * (_quadratic(t[k], order, M_band, free, tip, T, V[k + 1], z)
                                      + _platform_quadratic(M0, V[k + 1])
                                      + _quadratic(s[k], order, K_band, free, tip, T, U[k + 1], z))
+            if geometric:
+                terms[k + 1, 4] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free,
+                                                    tip, T, U[k + 1], z, y, sink)
         r2 = 0.0
         norms[:] = 0.0
         for i in range(n):
@@ -254,6 +320,9 @@ def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0,
     ray_a, ray_b = (0.0, 0.0) if damping is None else (float(damping.a), float(damping.b))
     c_mass, c_stiffness = c[0] + c[1] * ray_a, 1.0 + c[1] * ray_b
     weights_of_powers = c_stiffness + (c_mass - c_stiffness) * arr.is_mass
+    if arr.axial_force.shape[0] > 0:
+        # the geometric stiffness is not in the Rayleigh damping (C = a M + b K_e)
+        weights_of_powers = np.where(arr.is_geometric > 0, 1.0, weights_of_powers)
     U = np.empty((n_t, n))
     V, A = np.empty_like(U), np.empty_like(U)
     U[0], V[0], A[0] = u0, v0, a0
@@ -282,7 +351,8 @@ def energy_balance_trajectory(asm: SystemAssembler, history: NewmarkResult, load
     ray_a, ray_b = (0.0, 0.0) if damping is None else (float(damping.a), float(damping.b))
     terms = energy_terms(U, V, A, np.ascontiguousarray(loads, dtype=float), arr.t, arr.s,
                          arr.order, arr.M_band, arr.K_band, arr.free, arr.tip, arr.transfer,
-                         arr.platform_mass, ray_a, ray_b)
+                         arr.platform_mass, ray_a, ray_b, arr.axial_force, arr.element_length,
+                         arr.Gr, arr.geometric_exponent, arr.element_position)
     kinetic, strain = terms[:, 0], terms[:, 1]
     dU = np.diff(U, axis=0)
     external = np.concatenate([[0.0], np.cumsum(np.einsum("ti,ti->t", dU,

@@ -360,7 +360,7 @@ class OpenSeesRobot:
                           for k in range(self.s.n_links)])
         return StaticResult(platform, tip, nodes)
 
-    def system_matrices(self) -> ConstrainedSystem:
+    def system_matrices(self, rebuild: bool = True) -> ConstrainedSystem:
         """OpenSees' assembled K and M and the basis Z of its constrained motions.
 
         OpenSees assembles the system (``integrator GimmeMCK``, ``printA``) under the
@@ -373,7 +373,8 @@ class OpenSeesRobot:
         rotations, in OpenSees' equation order (``labels``).
         """
         ops = self.ops
-        self.build()
+        if rebuild:     # else: the tangent of the model's current (e.g. prestressed) state
+            self.build()
         ops.system("FullGeneral")
         ops.test("NormDispIncr", 1e-12, 1)
         ops.algorithm("Linear")

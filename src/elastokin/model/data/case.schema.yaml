@@ -167,3 +167,11 @@ properties:
     required: [formula]
     properties:
       formula: {enum: [exact, paper]}
+  model:
+    type: object
+    additionalProperties: false
+    description: model options beyond the paper; an absent key is the paper's model
+    properties:
+      geometric_stiffness:
+        type: boolean
+        description: stiffen each link by its axial force of the nominal loads (default false)
