@@ -22,6 +22,7 @@ include: "workflow/rules/validation.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/workspace.smk"
 include: "workflow/rules/optimisation.smk"
+include: "workflow/rules/variants.smk"
 include: "workflow/rules/report.smk"
 
 

@@ -145,6 +145,7 @@ def all_targets():
         *expand("results/sweeps/{sweep}.nc", sweep=STUDY.sweeps),
         "results/tables/indicators.csv",
         "results/tables/claims.csv",
+        "results/tables/model_variants.csv",
         *expand(
             "results/figures/{figure}.{ext}", figure=STUDY.figures, ext=("png", "svg")
         ),

@@ -21,6 +21,7 @@ rule report:
         workspace_figure=WORKSPACE_TARGETS[1:2],
         optimisation=OPTIMISATION_TARGETS[:2],
         optimisation_figure=OPTIMISATION_TARGETS[2:3],
+        model_variants="results/tables/model_variants.csv",
     output:
         html="results/report/report.html",
         pdf="results/report/report.pdf",

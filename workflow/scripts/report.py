@@ -26,4 +26,5 @@ with logged(smk.log[0]):
     write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
                  figures, smk.output.html, smk.output.pdf, validation=validation,
                  sensitivity=sensitivity, workspace=workspace,
-                 optimisation=optimisation)
+                 optimisation=optimisation,
+                 model_variants=smk.input.model_variants)

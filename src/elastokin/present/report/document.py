@@ -33,6 +33,7 @@ from .tables import (
     png_data_uri,
 )
 from .validation import validation_context
+from .variants import model_variants_context
 
 TEMPLATE = "report.html.j2"
 
@@ -258,7 +259,8 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
                  template=None, validation: dict | None = None,
                  sensitivity: dict | None = None,
                  workspace: dict | None = None,
-                 optimisation: dict | None = None) -> dict[str, Path]:
+                 optimisation: dict | None = None,
+                 model_variants=None) -> dict[str, Path]:
     """Write the report as HTML (and PDF).
 
     Parameters
@@ -277,12 +279,18 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
     validation
         The validation chapter's datasets and figures (:func:`validation_context`); without
         it the report has no validation chapter.
+    model_variants
+        The model-variant table or its CSV path; without it the report has no model-variant
+        section.
     """
     if isinstance(claims, (str, os.PathLike)):
         claims = json.loads(Path(claims).read_text())
     claims = [c if isinstance(c, dict) else c.as_dict() for c in claims]
-    html = render_html(build_context(meta, base_case, table, claims, figures, validation,
-                                     sensitivity, workspace, optimisation), template)
+    context = build_context(meta, base_case, table, claims, figures, validation, sensitivity,
+                            workspace, optimisation)
+    # the model-variant section (model_variants: the CSV of elastokin.solve.variants)
+    context["model_variants"] = model_variants_context(model_variants)
+    html = render_html(context, template)
     out = {"html": atomic_write(Path(html_path), lambda tmp: Path(tmp).write_text(html))}
     if pdf_path is not None:
         out["pdf"] = write_pdf(html, pdf_path)

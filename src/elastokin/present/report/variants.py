@@ -1,0 +1,39 @@
+"""The report's model-variant section: the table of ``results/tables/model_variants.csv``
+(written by :func:`elastokin.solve.variants.model_variants`) as formatted rows."""
+
+from __future__ import annotations
+
+import os
+
+import pandas as pd
+
+from ...quantities import format_quantity
+
+#: What each variant of the table is, in words.
+DESCRIPTIONS = {
+    "default": "the paper's model (no option)",
+    "geometric_stiffness": "geometric stiffness of the links from their axial force of the "
+                           "nominal loads (docs/model.md §7.3)",
+}
+
+
+def model_variants_context(table) -> list[dict] | None:
+    """Rows of the model-variant table for the template, or None without a table."""
+    if table is None:
+        return None
+    if isinstance(table, (str, os.PathLike)):
+        table = pd.read_csv(table)
+    rows = []
+    for r in table.to_dict("records"):
+        rows.append({
+            "variant": r["variant"],
+            "description": DESCRIPTIONS.get(r["variant"], ""),
+            "f1": f"{r['f1_min_hz']:.6g} Hz",
+            "f1_change": f"{r['f1_min_change']:+.2e}",
+            "displacement": format_quantity(r["peak_displacement_m"], "m"),
+            "displacement_change": f"{r['peak_displacement_change']:+.2e}",
+            "stress": format_quantity(r["peak_stress_pa"], "Pa"),
+            "stress_change": f"{r['peak_stress_change']:+.2e}",
+            "seconds": f"{r['seconds']:.2f} s",
+        })
+    return rows

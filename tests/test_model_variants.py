@@ -1,0 +1,37 @@
+"""The model-variant table (elastokin.solve.variants) and its report rows.
+
+Truth: the default row is the case run as today (simulate() of the same settings, compared
+exactly: the default model must be unchanged bit for bit); the option's row is the same case
+with the option on. The sizes of the changes are the physics of docs/model.md §7.3 (links far
+below their buckling load: changes below 1e-4), not pinned numbers.
+"""
+
+import numpy as np
+import pytest
+
+from elastokin.model.config import build_case
+from elastokin.model.settings import apply_overrides, read_settings
+from elastokin.present.report.variants import model_variants_context
+from elastokin.solve.case import simulate
+from elastokin.solve.variants import model_variants
+
+
+@pytest.mark.filterwarnings("ignore::elastokin.errors.ConfigWarning")
+def test_model_variant_table_of_a_short_case():
+    settings = apply_overrides(read_settings("config/reference.yaml"),
+                               ["trajectory.duration=0.02", "modal.n_instants=3"])
+    table = model_variants(settings)
+    assert list(table["variant"]) == ["default", "geometric_stiffness"]
+    today = simulate(build_case(settings))
+    default = table.iloc[0]
+    assert default["f1_min_hz"] == today.natural_frequency[:, 0].min()
+    assert default["peak_stress_pa"] == today.equivalent_stress.max()
+    assert default["peak_displacement_m"] == np.linalg.norm(
+        today.displacement_error[:, :3], axis=-1).max()
+    option = table.iloc[1]
+    # tension and compression of |P| ~ 150 N against ~8 MN buckling loads: tiny, but not zero
+    for column in ("f1_min_change", "peak_displacement_change", "peak_stress_change"):
+        assert 0 < abs(option[column]) < 1e-4, column
+    rows = model_variants_context(table)
+    assert [r["variant"] for r in rows] == ["default", "geometric_stiffness"]
+    assert rows[0]["f1_change"] == "+0.00e+00" and rows[1]["description"]
