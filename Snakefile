@@ -23,6 +23,7 @@ include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/workspace.smk"
 include: "workflow/rules/optimisation.smk"
 include: "workflow/rules/modes.smk"
+include: "workflow/rules/variants.smk"
 include: "workflow/rules/report.smk"
 
 

@@ -24,6 +24,7 @@ rule report:
         optimisation_figure=OPTIMISATION_TARGETS[2:3],
         modes=MODES_DATA,
         modes_figure=MODES_FIGURE,
+        model_variants="results/tables/model_variants.csv",
     output:
         html="results/report/report.html",
         pdf="results/report/report.pdf",

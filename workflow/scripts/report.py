@@ -27,4 +27,5 @@ with logged(smk.log[0]):
     write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
                  figures, smk.output.html, smk.output.pdf, validation=validation,
                  sensitivity=sensitivity, workspace=workspace,
-                 optimisation=optimisation, readings=smk.input.readings, modes=modes)
+                 optimisation=optimisation, readings=smk.input.readings, modes=modes,
+                 model_variants=smk.input.model_variants)
