@@ -1,21 +1,90 @@
-"""netCDF files of the datasets: written atomically, read fully into memory."""
+"""netCDF files of the datasets: CF-1.10, compressed, written atomically, read fully into memory.
+
+Every file the project writes follows the CF conventions (checked by
+``tests/test_cf_compliance.py``): the global attributes of :func:`global_attributes`, udunits
+units, no fill value on coordinates, numeric variables compressed (zlib with shuffle, which
+makes a case file about a third smaller).
+
+A time of the motion (a variable with ``standard_name: time``) is a duration in s in memory. CF
+identifies a time coordinate by a reference date in its units, and the motion has no date: on
+disk it is counted from the arbitrary epoch :data:`TIME_EPOCH` (the value is the same number of
+seconds), and :func:`read_dataset` gives it back in s. Read these files with
+:func:`read_dataset`; plain ``xarray.open_dataset`` would show such times as dates in 1970.
+"""
 
 from __future__ import annotations
 
 import os
+from datetime import datetime, timezone
 from pathlib import Path
 
 import xarray as xr
 
+from .._version import __version__
 from .atomic import atomic_write
+
+CONVENTIONS = "CF-1.10"
+"""The metadata conventions of every dataset written."""
+
+REFERENCES = (
+    "Chen, Liang, Deng and Wang, Elastokinetics modeling and characteristic analysis of the "
+    "parallel robot mechanism, Journal of Vibroengineering, article 1822 (the model and the "
+    "study); the equations as computed: docs/model.md of elastokin")
+"""The global ``references`` attribute: the source paper and the model's documentation."""
+
+TIME_EPOCH = "1970-01-01 00:00:00"
+"""The reference date of the times of the motion on disk (arbitrary: the motion has no date)."""
+
+_TIME_UNITS = f"s since {TIME_EPOCH}"
+_COMPRESSION = {"zlib": True, "complevel": 4, "shuffle": True}
+
+
+def global_attributes(title: str, history: str) -> dict:
+    """The CF global attributes of a dataset made now: ``title``, ``Conventions``, ``source``,
+    ``history`` (one line: when, the package version, ``history``), ``references`` and
+    ``created`` (ISO 8601, UTC)."""
+    created = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    return {"title": title, "Conventions": CONVENTIONS, "source": f"elastokin {__version__}",
+            "history": f"{created} elastokin {__version__}: {history}",
+            "references": REFERENCES, "created": created}
+
+
+def _cf_encoded(ds: xr.Dataset) -> tuple[xr.Dataset, dict]:
+    """``ds`` as it goes to disk, with the encoding of each variable."""
+    out = ds.copy(deep=False)
+    if "Conventions" not in out.attrs:
+        # a dataset built without them (a validation study, say) still gets a CF header
+        out.attrs = {**global_attributes(out.attrs.get("title", "elastokin dataset"),
+                                         "written"), **out.attrs}
+    encoding = {}
+    for name, var in out.variables.items():
+        # the file's layout is decided here, not inherited from the files a dataset was read from
+        var.encoding = {}
+        enc = {}
+        if var.ndim and var.dtype.kind in "fiu":
+            enc.update(_COMPRESSION)
+        if name in out.coords and var.dtype.kind == "f":
+            enc["_FillValue"] = None          # CF: a coordinate has no missing values
+        if var.attrs.get("standard_name") == "time" and var.attrs.get("units") == "s":
+            var.attrs = {**var.attrs, "units": _TIME_UNITS, "calendar": "proleptic_gregorian"}
+        encoding[name] = enc
+    return out, encoding
 
 
 def write_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
-    """Write ``ds`` to netCDF at ``path`` atomically: a crash never leaves a partial file there."""
-    return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"))
+    """Write ``ds`` to netCDF at ``path`` atomically (a crash never leaves a partial file there),
+    CF-1.10 and compressed (see the module's docstring)."""
+    out, encoding = _cf_encoded(ds)
+    return atomic_write(path, lambda tmp: out.to_netcdf(tmp, engine="netcdf4",
+                                                        encoding=encoding))
 
 
 def read_dataset(path: str | os.PathLike) -> xr.Dataset:
-    """Read a dataset fully into memory (the file is closed on return)."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
+    """Read a dataset fully into memory (the file is closed on return); the times of the motion
+    in s, as they were written."""
+    with xr.open_dataset(path, engine="netcdf4", decode_times=False) as ds:
+        ds = ds.load()
+    for var in ds.variables.values():
+        if var.attrs.get("units") == _TIME_UNITS:
+            var.attrs = {k: v for k, v in var.attrs.items() if k != "calendar"} | {"units": "s"}
+    return ds
