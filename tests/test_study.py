@@ -38,17 +38,18 @@ CONFIG = ROOT / "config"
 
 def fake_case(displacement=1e-5, velocity=1e-6, acceleration=1e-7, stress=(5e6, 4e6, 3e6),
               f1=100.0, f1_slope=0.0, n_t=201, duration=1.0, **attrs):
-    """A case dataset with constant error magnitudes (along z), constant limb stresses and a
-    first natural frequency f1 + f1_slope t; higher modes at 2, 3, ... f1."""
+    """A case dataset with constant error magnitudes (along z, no rotation), constant limb
+    stresses and a first natural frequency f1 + f1_slope t; higher modes at 2, 3, ... f1."""
     t = np.linspace(0, duration, n_t)
-    comps = ["x", "y", "z", "rx", "ry", "rz"]
     data = {}
-    for name, value, units in (("displacement_error", displacement, "m"),
-                               ("velocity_error", velocity, "m/s"),
-                               ("acceleration_error", acceleration, "m/s^2")):
-        e = np.zeros((n_t, 6))
+    for name, rotation, value, units in (
+            ("displacement_error", "rotation_error", displacement, "m"),
+            ("velocity_error", "angular_velocity_error", velocity, "m/s"),
+            ("acceleration_error", "angular_acceleration_error", acceleration, "m/s^2")):
+        e = np.zeros((n_t, 3))
         e[:, 2] = -value
-        data[name] = (("time", "component"), e, {"units": units})
+        data[name] = (("time", "axis"), e, {"units": units})
+        data[rotation] = (("time", "axis"), np.zeros((n_t, 3)), {"units": "rad" + units[1:]})
         data[f"{name}_magnitude"] = (("time",), np.full(n_t, float(value)), {"units": units})
     limbs = [str(k + 1) for k in range(len(stress))]
     s = np.tile(np.asarray(stress, float), (n_t, 1))
@@ -56,7 +57,7 @@ def fake_case(displacement=1e-5, velocity=1e-6, acceleration=1e-7, stress=(5e6, 
     tm = np.linspace(0, duration, 5)
     f = (f1 + f1_slope * tm)[:, None] * np.arange(1, 4)[None, :]
     data["natural_frequency"] = (("modal_time", "mode"), f, {"units": "Hz"})
-    coords = {"time": t, "component": comps, "limb": limbs, "modal_time": tm, "mode": [1, 2, 3]}
+    coords = {"time": t, "axis": ["x", "y", "z"], "limb": limbs, "modal_time": tm, "mode": [1, 2, 3]}
     return xr.Dataset(data, coords=coords, attrs={"elastokin_version": "test", **attrs})
 
 
@@ -210,11 +211,11 @@ def test_dynamic_share_tells_sag_from_vibration():
     datasets = []
     for d in (slow, slow + fast):
         ds = fake_case(n_t=len(t), f1=100.0)
-        disp = np.zeros((len(t), 6))
+        disp = np.zeros((len(t), 3))
         disp[:, 2] = d
-        ds["displacement_error"] = (("time", "component"), disp)
-        ds["velocity_error"] = (("time", "component"), np.gradient(disp, t, axis=0))
-        ds["acceleration_error"] = (("time", "component"),
+        ds["displacement_error"] = (("time", "axis"), disp)
+        ds["velocity_error"] = (("time", "axis"), np.gradient(disp, t, axis=0))
+        ds["acceleration_error"] = (("time", "axis"),
                                     np.gradient(np.gradient(disp, t, axis=0), t, axis=0))
         datasets.append(ds)
     sweep = one_dim_sweep("damping.ratios.0", "vibration", [0.0, 1.0])

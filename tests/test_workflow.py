@@ -73,7 +73,8 @@ def test_sweeps_have_their_parameter_as_a_dimension(tiny):
     mass = read_dataset(workdir / "results" / "sweeps" / "platform_mass.nc")
     assert list(mass["platform_mass"].values) == [26.28, 36.28]
     assert mass["platform_mass"].attrs["units"] == "kg"
-    assert mass["displacement_error"].dims == ("platform_mass", "time", "component")
+    assert mass["displacement_error"].dims == ("platform_mass", "time", "axis")
+    assert mass["rotation_error"].attrs["units"] == "rad"
     assert list(mass["case"].values) == ["platform_mass-26.28", "base"]
     links = read_dataset(workdir / "results" / "sweeps" / "link_material.nc")
     assert list(links["link_material"].values) == ["steel", "aluminium"]

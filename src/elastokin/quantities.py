@@ -10,7 +10,10 @@ from __future__ import annotations
 import math
 
 COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
-"""The platform's error components: translation of B (x, y, z), small rotation (rx, ry, rz)."""
+"""The platform's six DOF h_0: translation of B (x, y, z), small rotation (rx, ry, rz)."""
+
+AXES = ("x", "y", "z")
+"""The fixed-frame axes: the components of a translation and of a small rotation in datasets."""
 
 COMPONENT_UNITS = {
     "displacement": ("m", "rad"), "velocity": ("m/s", "rad/s"), "acceleration": ("m/s^2", "rad/s^2")
@@ -18,7 +21,13 @@ COMPONENT_UNITS = {
 """Units of the translational and the rotational components of each platform error."""
 
 ERROR_QUANTITIES = ("displacement_error", "velocity_error", "acceleration_error")
-"""Platform error quantities; their indicators use the translational magnitude."""
+"""Platform error quantities (their translational part, along the axes x, y, z); their
+indicators use the translational magnitude."""
+
+ROTATION = {"displacement_error": "rotation_error", "velocity_error": "angular_velocity_error",
+            "acceleration_error": "angular_acceleration_error"}
+"""The rotational part of each platform error quantity: the dataset variable (rad, rad/s, rad/s^2
+about the axes x, y, z)."""
 
 
 _PREFIXES = [(1e9, "G"), (1e6, "M"), (1e3, "k"), (1.0, ""), (1e-3, "m"), (1e-6, "µ"),

@@ -20,8 +20,10 @@ from pathlib import Path
 from ..io.netcdf import read_dataset
 from ..io.tables import read_table
 from ..quantities import (
+    AXES,
     ERROR_QUANTITIES,
     QUANTITY_LABEL,
+    ROTATION,
     ROTATION_UNITS,
     STATISTIC_LABEL,
     TRANSLATION_UNITS,
@@ -42,11 +44,11 @@ def errors_time(ds, spec: Figure | None = None):
     t = ds["time"].values
     colors = sns.color_palette(PALETTE, 4)
     for row, quantity in enumerate(ERROR_QUANTITIES):
-        da = ds[quantity]
-        for col, (comps, units) in enumerate(((("x", "y", "z"), TRANSLATION_UNITS[quantity]),
-                                              (("rx", "ry", "rz"), ROTATION_UNITS[quantity]))):
+        for col, (da, comps, units) in enumerate((
+                (ds[quantity], AXES, TRANSLATION_UNITS[quantity]),
+                (ds[ROTATION[quantity]], [f"r{a}" for a in AXES], ROTATION_UNITS[quantity]))):
             ax = axes[row, col]
-            values = da.sel(component=list(comps)).values
+            values = da.transpose("time", "axis").values
             extra = ds[f"{quantity}_magnitude"].values if col == 0 else None
             factor, shown = scaled(values if extra is None else extra, units)
             for k, comp in enumerate(comps):

@@ -1,20 +1,23 @@
 """The case dataset: a simulated case's results with names, units and attributes.
 
-One case → one :class:`xarray.Dataset`. Every variable has ``units`` and ``long_name``; the global
-attributes hold the full configuration (YAML), the package version and the conventions, so each
-file can be traced to what produced it.
+One case → one :class:`xarray.Dataset`. Every variable has ``units`` (udunits) and ``long_name``;
+each platform error is a translation (``displacement_error``, ``velocity_error``,
+``acceleration_error``, in m, m/s, m/s^2) and a rotation (:data:`elastokin.quantities.ROTATION`:
+``rotation_error``, ``angular_velocity_error``, ``angular_acceleration_error``, in rad, rad/s,
+rad/s^2), each along the fixed-frame ``axis`` x, y, z. The global attributes are CF's
+(:func:`elastokin.io.netcdf.global_attributes`) and hold the full configuration (YAML), the
+package version and the conventions, so each file can be traced to what produced it.
 """
 
 from __future__ import annotations
-
-from datetime import datetime, timezone
 
 import numpy as np
 import xarray as xr
 
 from .._version import __version__
+from ..io.netcdf import global_attributes
 from ..model.config import Case
-from ..quantities import COMPONENT_UNITS, COMPONENTS
+from ..quantities import AXES, COMPONENT_UNITS, ROTATION
 from .case import CaseResult
 
 CONVENTIONS = (
@@ -40,11 +43,15 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
                              ("velocity", result.velocity_error),
                              ("acceleration", result.acceleration_error)):
         lin, ang = COMPONENT_UNITS[quantity]
-        data_vars[f"{quantity}_error"] = _var(
-            ("time", "component"), values, f"{lin} (x, y, z); {ang} (rx, ry, rz)",
-            f"platform {quantity} error", description=f"elastic {quantity} of the platform: "
-            "translation of B and small rotation, fixed frame")
-        data_vars[f"{quantity}_error_magnitude"] = _var(
+        name = f"{quantity}_error"
+        data_vars[name] = _var(
+            ("time", "axis"), values[:, :3], lin, f"platform {quantity} error",
+            description=f"elastic {quantity} of the platform reference point B, fixed frame")
+        data_vars[ROTATION[name]] = _var(
+            ("time", "axis"), values[:, 3:], ang, f"platform {ROTATION[name].replace('_', ' ')}",
+            description=f"elastic {ROTATION[name][:-6].replace('_', ' ')} of the platform "
+            "(small rotation vector), about the fixed-frame axes")
+        data_vars[f"{name}_magnitude"] = _var(
             ("time",), np.linalg.norm(values[:, :3], axis=1), lin,
             f"platform translational {quantity} error magnitude")
     peak = result.equivalent_stress.max(axis=2)
@@ -96,18 +103,18 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
     energy_scale = np.abs(np.concatenate([bal.kinetic + bal.strain, bal.external_work,
                                           bal.dissipated, bal.parametric_work])).max()
     coords = {
-        "time": ("time", result.time, {"units": "s", "long_name": "time"}),
-        "component": ("component", list(COMPONENTS),
-                      {"long_name": "platform error component"}),
-        "axis": ("axis", ["x", "y", "z"], {"long_name": "fixed-frame axis"}),
+        "time": ("time", result.time, {"units": "s", "long_name": "time",
+                                       "standard_name": "time"}),
+        "axis": ("axis", list(AXES), {"long_name": "fixed-frame axis"}),
         "limb": ("limb", list(mech.limb_names), {"long_name": "limb"}),
         "station": ("station", result.station_fraction,
                     {"units": "1", "long_name": "position along the exposed link",
                      "description": "0 at the cylinder exit, 1 at the spherical joint"}),
         "mode": ("mode", np.arange(1, result.natural_frequency.shape[1] + 1),
-                 {"long_name": "mode number"}),
+                 {"units": "1", "long_name": "mode number"}),
         "modal_time": ("modal_time", result.modal_time,
-                       {"units": "s", "long_name": "time of the modal analysis"}),
+                       {"units": "s", "long_name": "time of the modal analysis",
+                        "standard_name": "time"}),
     }
     if result.constraint_force.shape[1]:
         names = [mech.limbs[k].name for k in mech.revolute_limbs]
@@ -117,7 +124,8 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
             "rigid-body constraint force along the revolute axis at the spherical joint")
     a, b = result.rayleigh
     attrs = {
-        "title": f"elastokin KED case {case.name!r}",
+        **global_attributes(f"elastokin KED case {case.name!r}",
+                            f"case {case.name!r} simulated"),
         "case": case.name,
         "configuration": case.text,
         "elastokin_version": __version__,
@@ -135,6 +143,5 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
         "relative_energy_residual": float(np.abs(bal.residual).max() / energy_scale),
         "max_equation_residual": float(bal.equation_residual.max()),
         "model_warnings": "; ".join(result.warnings) or "none",
-        "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)

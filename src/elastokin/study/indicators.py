@@ -15,6 +15,7 @@ import pandas as pd
 import xarray as xr
 from scipy.signal import butter, filtfilt
 
+from ..io.netcdf import global_attributes
 from ..quantities import ERROR_QUANTITIES
 from .spec import BASE, CASE_PROPERTIES
 
@@ -121,7 +122,9 @@ def case_indicators(ds: xr.Dataset) -> xr.Dataset:
     holds indicators only. :func:`indicator_table` gives the same rows from it as from the full
     dataset.
     """
-    out = xr.Dataset(attrs={**ds.attrs, "store": "indicators"})
+    line = global_attributes(ds.attrs.get("title", ""), "reduced to its trend indicators")
+    history = "\n".join(h for h in (ds.attrs.get("history", ""), line["history"]) if h)
+    out = xr.Dataset(attrs={**ds.attrs, "history": history, "store": "indicators"})
     out["natural_frequency"] = ds["natural_frequency"]
     for quantity, statistic, da, units in history_reductions(ds):
         da = da.drop_vars([c for c in da.coords if c not in da.dims])
@@ -168,11 +171,9 @@ def dynamic_share(ds, trim: float = 0.05):
     if n < 40:
         return None
     keep = slice(int(trim * n), n - int(trim * n))
-    xyz = {"component": ["x", "y", "z"]}
     sweep_dims = [d for d in ds["natural_frequency"].dims if d not in ("modal_time", "mode")]
     f1 = ds["natural_frequency"].sel(mode=1).min("modal_time")
-    errors = {q: ds[q].sel(xyz).transpose(*sweep_dims, "time", "component").values
-              for q in ("displacement_error", "velocity_error", "acceleration_error")}
+    errors = {q: ds[q].transpose(*sweep_dims, "time", "axis").values for q in ERROR_QUANTITIES}
     shape = tuple(ds.sizes[d] for d in sweep_dims)
     shares = np.full((2, *shape), np.nan)
     for idx in np.ndindex(*shape):

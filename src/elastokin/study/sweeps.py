@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from ..io.netcdf import read_dataset
+from ..io.netcdf import global_attributes, read_dataset
 from .indicators import case_indicators
 from .spec import BASE, CASE_PROPERTIES, Parameter, Sweep
 
@@ -25,7 +25,9 @@ def combine_sweep(datasets, sweep: Sweep):
     Each parameter becomes a coordinate with ``units`` and ``long_name``: a dimension coordinate
     of its own (``product``), or along the first parameter's dimension (``parameters`` varied
     together). The case names and the cases' platform mass, link radius and materials are
-    coordinates along the same dimensions. No MultiIndex, so the result writes to netCDF.
+    coordinates along the same dimensions. No MultiIndex, so the result writes to netCDF. The
+    global attributes are those the cases share, with the sweep's own ``title``, ``history``
+    and ``created`` (:func:`elastokin.io.netcdf.global_attributes`) and its description.
     """
     datasets = [read_dataset(d) if isinstance(d, (str, Path)) else d for d in datasets]
     if any(ds.attrs.get("store") == "indicators" for ds in datasets):
@@ -43,7 +45,9 @@ def combine_sweep(datasets, sweep: Sweep):
                 extra[attr] = ((), ds.attrs[attr], {"long_name": long_name,
                                                      **({"units": units} if units else {})})
         prepared.append(ds.assign_coords(extra))
-    attrs = {"sweep": sweep.name, "sweep_description": sweep.description,
+    attrs = {**global_attributes(f"elastokin KED sweep {sweep.name!r}",
+                                 f"sweep {sweep.name!r} of {len(datasets)} cases combined"),
+             "sweep": sweep.name, "sweep_description": sweep.description,
              "sweep_mode": sweep.mode, "sweep_parameters": json.dumps(sweep.keys),
              "base_case": BASE}
     if not sweep.parameters:
@@ -74,7 +78,8 @@ def combine_sweep(datasets, sweep: Sweep):
         for p in sweep.parameters:
             arr, meta = coord(p, p.values)
             out = out.assign_coords({p.name: (p.name, arr, meta)})
-    for attr in ("created", "title", "case", "configuration", *CASE_PROPERTIES):
+    for attr in ("case", "configuration", *CASE_PROPERTIES):
         out.attrs.pop(attr, None)
+    # the cases' global attributes (CF's among them) that all cases share, then the sweep's
     out.attrs.update(attrs)
     return out

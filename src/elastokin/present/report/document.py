@@ -130,7 +130,7 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
                 materials.update(p["values"])
     base = {
         "max_displacement": format_quantity(
-            float(abs(ds["displacement_error"].sel(component=["x", "y", "z"])).max()), "m"),
+            float(abs(ds["displacement_error"]).max()), "m"),
         "max_stress": format_quantity(float(ds["peak_equivalent_stress"].max()), "Pa"),
         "max_stress_limb": str(ds["peak_equivalent_stress"].idxmax("limb").values),
         "f1_start": f"{float(ds['natural_frequency'].isel(modal_time=0, mode=0)):.1f} Hz",
