@@ -59,8 +59,9 @@ def test_a_pose_of_the_map_equals_the_single_pose_analysis(small_map, reference)
     np.testing.assert_allclose(small_map.natural_frequency[i, j].values, f, rtol=1e-10)
     _, K = asm.banded_matrices(0)
     u = K.solve(asm.load(0))
-    np.testing.assert_allclose(small_map.static_displacement[i, j].values, u[:6], rtol=1e-9,
-                               atol=1e-12 * np.abs(u[:6]).max())
+    h0 = np.concatenate([small_map.static_displacement[i, j].values,
+                         small_map.static_rotation[i, j].values])
+    np.testing.assert_allclose(h0, u[:6], rtol=1e-9, atol=1e-12 * np.abs(u[:6]).max())
     # the compliance: the platform's displacement under unit platform loads, on the full K_q
     unit = np.zeros((asm.n_dof, 6))
     unit[:6] = np.eye(6)

@@ -22,8 +22,7 @@ PANELS = (
     ("first natural frequency", lambda ds: ds["natural_frequency"].sel(mode=1), "Hz"),
     ("smallest translational stiffness", lambda ds: ds["min_translational_stiffness"], "N/m"),
     ("static displacement |Δp|",
-     lambda ds: np.sqrt((ds["static_displacement"].isel(component=slice(0, 3)) ** 2)
-                        .sum("component", skipna=False)), "m"),
+     lambda ds: np.sqrt((ds["static_displacement"] ** 2).sum("axis", skipna=False)), "m"),
     ("peak static stress", lambda ds: ds["peak_static_stress"], "Pa"),
     ("condition number", lambda ds: ds["condition_number"].where(ds["mask"] != 1), "1"),
 )

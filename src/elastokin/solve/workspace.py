@@ -26,10 +26,11 @@ from dataclasses import replace
 import numpy as np
 import xarray as xr
 
+from ..io.netcdf import global_attributes
 from ..model import kinematics, limits
 from ..model.config import Case
 from ..model.trajectory import constant_pose, rotation_matrix
-from ..quantities import COMPONENTS
+from ..quantities import AXES, COMPONENTS
 from .case import build_assembler, frequencies_at
 from .stress import equivalent_stress
 
@@ -86,8 +87,8 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
     -------
     xarray.Dataset
         Over (x, y): ``z`` (B's height), ``mask`` (index into :data:`MASK_REASONS`),
-        ``condition_number``, ``limb_length`` (…, limb), ``static_displacement``
-        (…, component), ``stiffness`` and ``compliance`` (…, row, column),
+        ``condition_number``, ``limb_length`` (…, limb), ``static_displacement`` and
+        ``static_rotation`` (…, axis), ``stiffness`` and ``compliance`` (…, row, column),
         ``min_stiffness_eigenvalue``, ``min_translational_stiffness``, ``natural_frequency``
         (…, mode), ``peak_static_stress``; NaN where masked.
     """
@@ -139,17 +140,21 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
                                                 "long_name": "condition number of the wrench matrix"}),
          "limb_length": ((*dims, "limb"), grid(kin.length), {"units": "m",
                                                            "long_name": "limb length"}),
-         "static_displacement": ((*dims, "component"), grid(disp), {
-             "units": "m (x, y, z); rad (rx, ry, rz)",
-             "long_name": "static platform displacement under gravity"}),
+         "static_displacement": ((*dims, "axis"), grid(disp[:, :3]), {
+             "units": "m", "long_name": "static platform displacement under gravity"}),
+         "static_rotation": ((*dims, "axis"), grid(disp[:, 3:]), {
+             "units": "rad", "long_name": "static platform rotation under gravity"}),
+         # no udunits string holds the blocks' different units: they are said in words
          "stiffness": ((*dims, "row", "column"), grid(stiff), {
-             "units": "N/m, N, N m/rad by block",
-             "long_name": "platform static stiffness matrix (Schur complement onto h_0)"}),
+             "long_name": "platform static stiffness matrix (Schur complement onto h_0)",
+             "comment": "units by block: N/m (translation rows and columns), N (mixed), "
+                        "N m/rad (rotation)"}),
          "compliance": ((*dims, "row", "column"), grid(comp), {
-             "units": "m/N, 1/N, rad/(N m) by block", "long_name": "platform static compliance"}),
+             "long_name": "platform static compliance",
+             "comment": "units by block: m/N (translation), 1/N (mixed), rad/(N m) (rotation)"}),
          "min_stiffness_eigenvalue": (dims, grid(eig), {
-             "units": "mixed (N/m and N m/rad)",
-             "long_name": "smallest eigenvalue of the platform stiffness matrix"}),
+             "long_name": "smallest eigenvalue of the platform stiffness matrix",
+             "comment": "of a matrix of mixed units (N/m and N m/rad): a number without units"}),
          "min_translational_stiffness": (dims, grid(trans), {
              "units": "N/m", "long_name": "smallest eigenvalue of the translational block"}),
          "natural_frequency": ((*dims, "mode"), grid(freq), {"units": "Hz",
@@ -159,12 +164,13 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
         coords={"x": ("x", np.asarray(x, float), {"units": "m", "long_name": "x of B"}),
                 "y": ("y", np.asarray(y, float), {"units": "m", "long_name": "y of B"}),
                 "limb": ("limb", list(mech.limb_names), {"long_name": "limb"}),
-                "component": ("component", list(COMPONENTS),
-                              {"long_name": "platform displacement component"}),
+                "axis": ("axis", list(AXES), {"long_name": "fixed-frame axis"}),
                 "row": ("row", list(COMPONENTS), {"long_name": "stiffness row"}),
                 "column": ("column", list(COMPONENTS), {"long_name": "stiffness column"}),
-                "mode": ("mode", np.arange(1, n_modes + 1), {"long_name": "mode number"})},
-        attrs={"title": f"elastokin workspace map of case {case.name!r}",
+                "mode": ("mode", np.arange(1, n_modes + 1),
+                         {"units": "1", "long_name": "mode number"})},
+        attrs={**global_attributes(f"elastokin workspace map of case {case.name!r}",
+                                   f"workspace map of {n} poses of case {case.name!r}"),
                "configuration": case.text,
                "orientation_rad": np.asarray(poses.angles[0], float),
                "mask_reasons": "; ".join(f"{k}: {r or 'analysed'}"

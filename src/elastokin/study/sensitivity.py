@@ -28,6 +28,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import ConfigError
+from ..io.netcdf import global_attributes
 
 SMALLEST_BASE = 8
 """The smallest base sample size at which the indices are reported."""
@@ -202,10 +203,13 @@ def analyze(spec: SobolSpec, X: np.ndarray, Y: np.ndarray, output_units=None,
          "total_confidence": (dims, STc, {
              "units": "1", "long_name": f"half-width of the {level} bootstrap confidence "
                                         "interval of the total index"}),
-         "sample": (("case", "parameter"), X, {"units": "see parameter_units",
-                                               "long_name": "sampled parameter value"}),
-         "output_value": (("case", "output"), Y, {"units": "see output_units",
-                                                  "long_name": "output of the case"})},
+         # columns of different units: no udunits string, the units are the label coordinates
+         "sample": (("case", "parameter"), X, {
+             "long_name": "sampled parameter value",
+             "comment": "each column in the units of its parameter_units"}),
+         "output_value": (("case", "output"), Y, {
+             "long_name": "output of the case",
+             "comment": "each column in the units of its output_units"})},
         coords={"output": ("output", names, {"long_name": "output"}),
                 "output_units": ("output", units, {"long_name": "units of the output"}),
                 "output_long_name": ("output", long_names, {"long_name": "output"}),
@@ -216,17 +220,19 @@ def analyze(spec: SobolSpec, X: np.ndarray, Y: np.ndarray, output_units=None,
                 "parameter_units": ("parameter", [p.units for p in spec.parameters],
                                     {"long_name": "units of the parameter"}),
                 "low": ("parameter", [p.low for p in spec.parameters],
-                        {"units": "see parameter_units", "long_name": "lower bound"}),
+                        {"long_name": "lower bound", "comment": "in parameter_units"}),
                 "high": ("parameter", [p.high for p in spec.parameters],
-                         {"units": "see parameter_units", "long_name": "upper bound"}),
+                         {"long_name": "upper bound", "comment": "in parameter_units"}),
                 "base_samples": ("base_samples", sizes,
                                  {"units": "1", "long_name": "base sample size N"}),
                 "case": ("case", np.arange(len(X)), {"long_name": "case of the sample"})},
-        attrs={"title": "Sobol sensitivity indices", "method": (
-            "Saltelli sampling on a scrambled Sobol sequence (SALib), first-order (Saltelli "
-            "2010) and total (Jansen 1999) estimators, bootstrap confidence intervals"),
-            "seed": spec.seed, "resamples": spec.resamples,
-            "n_cases": len(X)})
+        attrs={**global_attributes("elastokin Sobol sensitivity indices",
+                                   f"Sobol indices of {len(names)} outputs over {len(X)} cases"),
+               "method": (
+                   "Saltelli sampling on a scrambled Sobol sequence (SALib), first-order "
+                   "(Saltelli 2010) and total (Jansen 1999) estimators, bootstrap confidence "
+                   "intervals"),
+               "seed": spec.seed, "resamples": spec.resamples, "n_cases": len(X)})
 
 
 def spec_as_dict(spec: SobolSpec) -> dict:

@@ -55,17 +55,20 @@ class Check:
 
 
 def _with_checks(ds: xr.Dataset, checks: list[Check]) -> xr.Dataset:
-    fields = {"quantity": ("1", "checked quantity"), "element": ("1", "beam element"),
-              "measure": ("1", "what is measured"), "value": (None, "measured value"),
-              "lower": (None, "lowest accepted value"), "upper": (None, "highest accepted value"),
-              "units": ("1", "units of value, lower and upper"),
-              "reason": ("1", "the truth the range comes from"), "verdict": ("1", "verdict")}
+    # labels have no units; the numbers of different checks have different units, which no
+    # udunits string holds: check_units says them
+    fields = {"quantity": "checked quantity", "element": "beam element",
+              "measure": "what is measured", "value": "measured value",
+              "lower": "lowest accepted value", "upper": "highest accepted value",
+              "units": "units of value, lower and upper",
+              "reason": "the truth the range comes from", "verdict": "verdict"}
     out = ds.copy()
-    for name, (units, long_name) in fields.items():
+    for name, long_name in fields.items():
         values = [getattr(c, name) for c in checks]
-        out[f"check_{name}"] = ("check", np.asarray(values),
-                                {"long_name": long_name,
-                                 "units": units or "see check_units"})
+        attrs = {"long_name": long_name}
+        if name in ("value", "lower", "upper"):
+            attrs["comment"] = "in the units of check_units"
+        out[f"check_{name}"] = ("check", np.asarray(values), attrs)
     return out.assign_coords(check=("check", np.arange(len(checks)), {"long_name": "check"}))
 
 
