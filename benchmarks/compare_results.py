@@ -12,6 +12,12 @@ out: they carry the time of the run and the source digests. Exit status 1 when a
 With ``--atol A`` the datasets' numbers may differ by A relative to each variable's largest
 magnitude (round-off of a changed summation order) and the tables' by as much relative to
 each value.
+
+With ``--values-only`` the datasets' attributes are left out and a dataset of the layout before
+the CF-1.10 datasets (each platform error one variable over ``component`` x, y, z, rx, ry, rz
+in mixed units) is first split as the datasets are now (the translation over ``axis`` x, y, z,
+the rotation in its own variable, :data:`elastokin.quantities.ROTATION`): a change of the
+layout and the metadata then shows whether the numbers stayed the same.
 """
 
 from __future__ import annotations
@@ -24,7 +30,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-VOLATILE_ATTRS = ("created",)
+from elastokin.io.netcdf import read_dataset
+from elastokin.quantities import AXES, ROTATION
+
+VOLATILE_ATTRS = ("created", "history")
 SKIP = ("logs", "report", ".cache")
 
 
@@ -54,14 +63,34 @@ def _attrs_close(a: dict, b: dict, atol: float, where: str) -> None:
             assert value == b[key], f"{where}.{key}"
 
 
-def _close(x: xr.Dataset, y: xr.Dataset, atol: float) -> None:
-    """assert_identical up to ``atol`` × max |variable| in the numbers."""
-    _attrs_close(x.attrs, y.attrs, atol, "attributes")
+def _split_components(ds: xr.Dataset) -> xr.Dataset:
+    """A dataset of the layout before the CF-1.10 datasets in today's layout (values only)."""
+    if "component" not in ds.dims:
+        return ds
+    pairs = {**ROTATION, "static_displacement": "static_rotation"}
+    for name, rotation in pairs.items():
+        if name in ds and "component" in ds[name].dims:
+            da = ds[name].drop_vars("component")
+            parts = {name: da.isel(component=slice(0, 3)), rotation: da.isel(component=slice(3, 6))}
+            ds = ds.drop_vars(name).assign({
+                k: v.rename(component="axis").assign_coords(axis=list(AXES))
+                for k, v in parts.items()})
+    if not any("component" in v.dims for v in ds.variables.values() if v.name != "component"):
+        ds = ds.drop_vars("component")
+    return ds
+
+
+def _close(x: xr.Dataset, y: xr.Dataset, atol: float, attrs: bool = True) -> None:
+    """assert_identical up to ``atol`` × max |variable| in the numbers (and, with ``attrs``
+    false, whatever the attributes)."""
+    if attrs:
+        _attrs_close(x.attrs, y.attrs, atol, "attributes")
     assert set(x.variables) == set(y.variables), "different variables"
     for name in x.variables:
         a, b = x[name], y[name]
         assert a.dims == b.dims, f"{name}: dimensions"
-        _attrs_close(a.attrs, b.attrs, atol, name)
+        if attrs:
+            _attrs_close(a.attrs, b.attrs, atol, name)
         if np.issubdtype(a.dtype, np.number):
             scale = float(np.nanmax(np.abs(a.values))) if a.size else 0.0
             np.testing.assert_allclose(a.values, b.values, rtol=0, atol=atol * max(scale, 1e-300),
@@ -85,7 +114,7 @@ def _tables_close(old: Path, new: Path, atol: float) -> bool:
     return True
 
 
-def compare(old: Path, new: Path, atol: float = 0.0) -> list[str]:
+def compare(old: Path, new: Path, atol: float = 0.0, values_only: bool = False) -> list[str]:
     """The relative paths that differ or exist on one side only."""
     def files(root):
         return {p.relative_to(root) for p in root.rglob("*")
@@ -96,14 +125,16 @@ def compare(old: Path, new: Path, atol: float = 0.0) -> list[str]:
     problems += [f"only in {new}: {p}" for p in sorted(b - a)]
     for rel in sorted(a & b):
         if rel.suffix == ".nc":
-            with xr.open_dataset(old / rel) as x, xr.open_dataset(new / rel) as y:
-                try:
-                    if atol:
-                        _close(_strip(x.load()), _strip(y.load()), atol)
-                    else:
-                        xr.testing.assert_identical(_strip(x.load()), _strip(y.load()))
-                except AssertionError as exc:
-                    problems.append(f"differs: {rel}: {str(exc).splitlines()[0]}")
+            x, y = _strip(read_dataset(old / rel)), _strip(read_dataset(new / rel))
+            try:
+                if values_only:
+                    _close(_split_components(x), _split_components(y), atol, attrs=False)
+                elif atol:
+                    _close(x, y, atol)
+                else:
+                    xr.testing.assert_identical(x, y)
+            except AssertionError as exc:
+                problems.append(f"differs: {rel}: {str(exc).splitlines()[0]}")
         elif rel.suffix == ".svg":
             if _svg((old / rel).read_bytes()) != _svg((new / rel).read_bytes()):
                 problems.append(f"differs: {rel}")
@@ -121,8 +152,10 @@ def main(argv=None) -> int:
     parser.add_argument("new", type=Path)
     parser.add_argument("--atol", type=float, default=0.0,
                         help="relative tolerance of the numbers (default 0: identical)")
+    parser.add_argument("--values-only", action="store_true",
+                        help="datasets: the numbers only, in today's layout (see above)")
     args = parser.parse_args(argv)
-    problems = compare(args.old, args.new, args.atol)
+    problems = compare(args.old, args.new, args.atol, args.values_only)
     n = sum(1 for p in args.old.rglob("*") if p.is_file()
             and p.relative_to(args.old).parts[0] not in SKIP)
     for p in problems:
