@@ -97,7 +97,7 @@ def test_the_files_say_their_conventions_and_compress(files):
             for name, var in nc.variables.items():
                 if name in nc.dimensions:
                     assert "_FillValue" not in var.ncattrs(), (kind, name)
-                if var.ndim and getattr(var.dtype, "kind", "") == "f":       # str: vlen
+                if getattr(var.dtype, "kind", "") == "f" and var.size * 8 >= 4096:   # str: vlen
                     assert var.filters()["zlib"] and var.filters()["shuffle"], (kind, name)
 
 

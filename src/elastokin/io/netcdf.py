@@ -2,8 +2,8 @@
 
 Every file the project writes follows the CF conventions (checked by
 ``tests/test_cf_compliance.py``): the global attributes of :func:`global_attributes`, udunits
-units, no fill value on coordinates, numeric variables compressed (zlib with shuffle, which
-makes a case file about a third smaller).
+units, no fill value on coordinates, numeric arrays of :data:`COMPRESS_FROM` bytes or more
+compressed (zlib with shuffle, which makes a case file about a third smaller).
 
 A time of the motion (a variable with ``standard_name: time``) is a duration in s in memory. CF
 identifies a time coordinate by a reference date in its units, and the motion has no date: on
@@ -37,6 +37,9 @@ TIME_EPOCH = "1970-01-01 00:00:00"
 
 _TIME_UNITS = f"s since {TIME_EPOCH}"
 _COMPRESSION = {"zlib": True, "complevel": 4, "shuffle": True}
+COMPRESS_FROM = 4096
+"""Arrays of at least this many bytes are compressed; a smaller one would gain less than its
+chunk index costs (an indicators-only case grew by a third with all arrays compressed)."""
 
 
 def global_attributes(title: str, history: str) -> dict:
@@ -61,7 +64,7 @@ def _cf_encoded(ds: xr.Dataset) -> tuple[xr.Dataset, dict]:
         # the file's layout is decided here, not inherited from the files a dataset was read from
         var.encoding = {}
         enc = {}
-        if var.ndim and var.dtype.kind in "fiu":
+        if var.ndim and var.dtype.kind in "fiu" and var.nbytes >= COMPRESS_FROM:
             enc.update(_COMPRESSION)
         if name in out.coords and var.dtype.kind == "f":
             enc["_FillValue"] = None          # CF: a coordinate has no missing values
