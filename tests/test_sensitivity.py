@@ -87,8 +87,12 @@ def test_every_variable_has_units_and_a_long_name(indices):
     _, ds = indices
     for name, da in ds.variables.items():
         assert "long_name" in da.attrs, name
-        if da.dtype.kind == "f":
-            assert "units" in da.attrs, name
+        if da.dtype.kind == "f" and "units" not in da.attrs:
+            # columns of different units (no udunits string): the units are a label along a dim
+            labels = [c for c in ("parameter_units", "output_units") if c in da.attrs["comment"]]
+            assert labels and ds[labels[0]].dims[0] in da.dims, name
+        elif da.dtype.kind == "f":
+            assert da.attrs["units"], name
 
 
 def test_outputs_come_from_the_indicator_table():
