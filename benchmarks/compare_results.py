@@ -75,7 +75,7 @@ def _split_components(ds: xr.Dataset) -> xr.Dataset:
             ds = ds.drop_vars(name).assign({
                 k: v.rename(component="axis").assign_coords(axis=list(AXES))
                 for k, v in parts.items()})
-    if not any("component" in v.dims for v in ds.variables.values() if v.name != "component"):
+    if not any("component" in v.dims for n, v in ds.variables.items() if n != "component"):
         ds = ds.drop_vars("component")
     return ds
 
