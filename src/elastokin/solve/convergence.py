@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..io.netcdf import global_attributes
 from ..model.config import build_case
 from ..model.settings import apply_overrides
 from .case import build_assembler, frequencies_at, limb_kinematics, nominal_motion, simulate
@@ -129,7 +130,8 @@ def mesh_study(settings: dict, element_counts=(2, 4, 8, 16, 32, 64),
         coords={"element": ("element", list(elements), {"long_name": "beam element"}),
                 "elements_per_link": ("elements_per_link", list(element_counts),
                                       {"long_name": "elements per link"})},
-        attrs={"title": "mesh convergence", "duration_s": duration, "time_step_s": time_step},
+        attrs={**global_attributes("mesh convergence", "mesh convergence study"),
+               "duration_s": duration, "time_step_s": time_step},
     )
     h = 1.0 / np.asarray(element_counts, float)
     for name in ("first_frequency", "peak_displacement_error", "peak_equivalent_stress"):
@@ -170,7 +172,7 @@ def time_step_study(settings: dict, time_steps=(2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-
                 {"units": _ATTRS[name][0], "long_name": _ATTRS[name][1]})
          for name in ("peak_displacement_error", "peak_equivalent_stress")},
         coords={"time_step": ("time_step", steps, {"units": "s", "long_name": "time step"})},
-        attrs={"title": "time-step convergence"},
+        attrs=global_attributes("time-step convergence", "time-step convergence study"),
     )
     units = {"displacement_error": "m | rad", "velocity_error": "m/s | rad/s",
              "acceleration_error": "m/s^2 | rad/s^2", "equivalent_stress": "Pa"}

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..io.netcdf import read_dataset
+from ..io.netcdf import global_attributes, read_dataset
 from ..solve.convergence import asymptotic_order, mesh_study, time_step_study
 
 ENERGY_TOLERANCE = 1e-5
@@ -212,6 +212,8 @@ def balance_summary(datasets, names=None) -> xr.Dataset:
                                                             "equation_tolerance"})
     return xr.Dataset(data, coords={"case": ("case", [r["case"] for r in rows],
                                              {"long_name": "case"})},
-                      attrs={"title": "energy balance and equation residuals of the cases",
+                      attrs={**global_attributes(
+                          "energy balance and equation residuals of the cases",
+                          "energy balances of the cases"),
                              "energy_tolerance": ENERGY_TOLERANCE,
                              "equation_tolerance": EQUATION_TOLERANCE})

@@ -31,6 +31,7 @@ import xarray as xr
 from elastokin.model.config import build_case
 from elastokin.model.settings import apply_overrides
 
+from ..io.netcdf import global_attributes
 from . import opensees_model as vm
 
 PoseName = Literal["home", "quarter", "half", "three_quarter", "general"]
@@ -386,7 +387,8 @@ def opensees_crosscheck(settings: dict, poses=POSES, radii=(0.002, 0.020),
     except metadata.PackageNotFoundError:       # pragma: no cover
         version = "unknown"
     ds = xr.Dataset(data, coords=coords, attrs={
-        "title": "elastokin against OpenSeesPy at fixed poses",
+        **global_attributes("elastokin against OpenSeesPy at fixed poses",
+                            "cross-check against OpenSeesPy"),
         "opensees_version": version,
         "n_modes": N_MODES,
         "transient_pose": TRANSIENT_POSE,
