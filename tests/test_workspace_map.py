@@ -83,5 +83,8 @@ def test_poses_outside_the_workspace_are_masked_with_their_reason(reference):
 def test_every_variable_of_the_map_has_units_and_a_long_name(small_map):
     for name, da in small_map.variables.items():
         assert "long_name" in da.attrs, name
-        if da.dtype.kind == "f":
+        if name in ("stiffness", "compliance", "min_stiffness_eigenvalue"):
+            # blocks of different units, which no udunits string holds: said in words
+            assert "units" not in da.attrs and "units" in da.attrs["comment"], name
+        elif da.dtype.kind == "f":
             assert "units" in da.attrs, name
