@@ -59,8 +59,9 @@ def test_a_pose_of_the_map_equals_the_single_pose_analysis(small_map, reference)
     np.testing.assert_allclose(small_map.natural_frequency[i, j].values, f, rtol=1e-10)
     _, K = asm.banded_matrices(0)
     u = K.solve(asm.load(0))
-    np.testing.assert_allclose(small_map.static_displacement[i, j].values, u[:6], rtol=1e-9,
-                               atol=1e-12 * np.abs(u[:6]).max())
+    h0 = np.concatenate([small_map.static_displacement[i, j].values,
+                         small_map.static_rotation[i, j].values])
+    np.testing.assert_allclose(h0, u[:6], rtol=1e-9, atol=1e-12 * np.abs(u[:6]).max())
     # the compliance: the platform's displacement under unit platform loads, on the full K_q
     unit = np.zeros((asm.n_dof, 6))
     unit[:6] = np.eye(6)
@@ -82,5 +83,8 @@ def test_poses_outside_the_workspace_are_masked_with_their_reason(reference):
 def test_every_variable_of_the_map_has_units_and_a_long_name(small_map):
     for name, da in small_map.variables.items():
         assert "long_name" in da.attrs, name
-        if da.dtype.kind == "f":
+        if name in ("stiffness", "compliance", "min_stiffness_eigenvalue"):
+            # blocks of different units, which no udunits string holds: said in words
+            assert "units" not in da.attrs and "units" in da.attrs["comment"], name
+        elif da.dtype.kind == "f":
             assert "units" in da.attrs, name

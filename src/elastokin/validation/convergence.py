@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..io.netcdf import read_dataset
+from ..io.netcdf import global_attributes, read_dataset
 from ..solve.convergence import asymptotic_order, mesh_study, time_step_study
 
 ENERGY_TOLERANCE = 1e-5
@@ -55,17 +55,20 @@ class Check:
 
 
 def _with_checks(ds: xr.Dataset, checks: list[Check]) -> xr.Dataset:
-    fields = {"quantity": ("1", "checked quantity"), "element": ("1", "beam element"),
-              "measure": ("1", "what is measured"), "value": (None, "measured value"),
-              "lower": (None, "lowest accepted value"), "upper": (None, "highest accepted value"),
-              "units": ("1", "units of value, lower and upper"),
-              "reason": ("1", "the truth the range comes from"), "verdict": ("1", "verdict")}
+    # labels have no units; the numbers of different checks have different units, which no
+    # udunits string holds: check_units says them
+    fields = {"quantity": "checked quantity", "element": "beam element",
+              "measure": "what is measured", "value": "measured value",
+              "lower": "lowest accepted value", "upper": "highest accepted value",
+              "units": "units of value, lower and upper",
+              "reason": "the truth the range comes from", "verdict": "verdict"}
     out = ds.copy()
-    for name, (units, long_name) in fields.items():
+    for name, long_name in fields.items():
         values = [getattr(c, name) for c in checks]
-        out[f"check_{name}"] = ("check", np.asarray(values),
-                                {"long_name": long_name,
-                                 "units": units or "see check_units"})
+        attrs = {"long_name": long_name}
+        if name in ("value", "lower", "upper"):
+            attrs["comment"] = "in the units of check_units"
+        out[f"check_{name}"] = ("check", np.asarray(values), attrs)
     return out.assign_coords(check=("check", np.arange(len(checks)), {"long_name": "check"}))
 
 
@@ -209,6 +212,8 @@ def balance_summary(datasets, names=None) -> xr.Dataset:
                                                             "equation_tolerance"})
     return xr.Dataset(data, coords={"case": ("case", [r["case"] for r in rows],
                                              {"long_name": "case"})},
-                      attrs={"title": "energy balance and equation residuals of the cases",
+                      attrs={**global_attributes(
+                          "energy balance and equation residuals of the cases",
+                          "energy balances of the cases"),
                              "energy_tolerance": ENERGY_TOLERANCE,
                              "equation_tolerance": EQUATION_TOLERANCE})
