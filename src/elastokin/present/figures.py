@@ -239,7 +239,7 @@ def frequency(table, spec: Figure, ds=None):
             if hv is not None:
                 ax.set_title(f"{ds[hue].attrs.get('long_name', hue)} {hv}", fontsize="small")
             ax.set_xlabel(f"time ({ds['modal_time'].attrs.get('units', 's')})")
-        axes[0, 0].set_ylabel("first natural frequency (Hz)")
+            ax.set_ylabel("first natural frequency (Hz)")
         axes[0, 0].legend(loc="best", fontsize="small")
         return fig
     fig, axes = new_figure(1, 1, (8, 5))

@@ -199,6 +199,8 @@ def readings_context(readings, meta: dict) -> list[dict] | None:
         return None
     if isinstance(readings, (str, os.PathLike)):
         readings = json.loads(Path(readings).read_text())
+    if len(readings) < 2:
+        return None          # the study's own reading alone: the claims table says it all
     descriptions = {name: r.get("description", "") for name, r in
                     (meta.get("readings") or {}).items()}
     names = list(readings)
