@@ -85,3 +85,58 @@ def test_python_dash_m_elastokin_is_the_command_line():
     proc = subprocess.run([sys.executable, "-m", "elastokin", "--version"], capture_output=True,
                           text=True, check=False)
     assert proc.returncode == 0 and proc.stdout.strip() == "elastokin 0.1.0"
+
+
+PHASES = ("kinematics and structure", "modes at", "integration", "energy balance",
+          "strains and stresses", "writing")
+
+
+def test_verbose_reports_every_phase_and_quiet_only_warnings(tmp_path, capsys):
+    """-v: each phase of the case on stderr with its time, also off a terminal (here: pytest's
+    captured streams); default off a terminal: no phase lines; -q: no result line either."""
+    out = tmp_path / "case.nc"
+    assert main(["run", str(REFERENCE), "-o", str(out), *SHORT, "-v"]) == 0
+    err = capsys.readouterr().err
+    for name in PHASES:
+        assert f"elastokin: reference: {name}" in err, name
+    assert main(["run", str(REFERENCE), "-o", str(out), *SHORT]) == 0
+    captured = capsys.readouterr()
+    assert not any(name in captured.err for name in PHASES)
+    assert "reference: 20 steps" in captured.out
+    assert main(["run", str(REFERENCE), "-o", str(out), *SHORT, "-q"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == "" and "steps" not in captured.err
+
+
+def test_the_library_does_not_print(capsys):
+    """A case simulated from Python writes nothing to stdout or stderr: the phases go to the
+    logger 'elastokin', which has no handler unless the application adds one."""
+    import logging
+    import warnings
+
+    from elastokin.model.config import load_case
+    from elastokin.solve.run import run
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        case = load_case(REFERENCE, [s for s in SHORT if s != "--set"])
+    records = []
+    handler = logging.Handler()
+    handler.emit = records.append
+    logger = logging.getLogger("elastokin")
+    logger.addHandler(handler)
+    logger.setLevel(logging.INFO)
+    try:
+        run(case)
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(logging.NOTSET)
+    assert capsys.readouterr() == ("", "")
+    assert any("integration" in r.getMessage() for r in records)
+
+
+def test_help_shows_examples():
+    for command in ("run", "modes"):
+        text = subprocess.run([sys.executable, "-m", "elastokin", command, "--help"],
+                              capture_output=True, text=True, check=True).stdout
+        assert "examples:" in text and f"elastokin {command} config/reference.yaml" in text

@@ -20,6 +20,8 @@ The package's folders are the parts of the model, each depending only on those b
 The names below are imported when first used, so ``import elastokin`` stays light.
 """
 
+import logging
+
 from ._version import __version__
 from .errors import ConfigError, ElastokinError, SingularConfigurationError, WorkspaceError
 
@@ -27,6 +29,9 @@ __all__ = [
     "Case", "ConfigError", "ElastokinError", "SingularConfigurationError", "WorkspaceError",
     "__version__", "build_case", "load_case", "run", "run_study", "simulate",
 ]
+
+# a library logs, the application shows: no output unless a handler is configured
+logging.getLogger("elastokin").addHandler(logging.NullHandler())
 
 _LAZY = {
     "Case": "elastokin.model.config",

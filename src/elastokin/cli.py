@@ -1,12 +1,16 @@
 """Command line: ``elastokin run`` and ``elastokin modes``.
 
 Errors that bad input causes are printed as one line, ``elastokin: error: …``, with exit status 2;
-nothing is written at the output path.
+nothing is written at the output path. On a terminal each phase of the work is reported on
+stderr as it ends (the package's INFO log, :mod:`elastokin.io.log`), with a progress bar for the
+time steps; elsewhere (a pipe, a log file) only warnings and errors, unless ``-v``; ``-q``
+keeps only errors and warnings and drops the result line.
 """
 
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 import time as clock
 import warnings
@@ -20,9 +24,9 @@ from .errors import ElastokinError
 class _Progress:
     """A one-line progress bar on a terminal; silent otherwise."""
 
-    def __init__(self, total: int, stream=sys.stderr):
+    def __init__(self, total: int, stream=sys.stderr, enabled: bool = True):
         self.total, self.stream = total, stream
-        self.enabled = stream.isatty()
+        self.enabled = enabled and stream.isatty()
         self.start, self.last = clock.perf_counter(), -1.0
 
     def __call__(self, k: int) -> None:
@@ -38,20 +42,43 @@ class _Progress:
         self.stream.flush()
 
 
+EXAMPLES = {
+    "run": """examples:
+  elastokin run config/reference.yaml -o case.nc
+  elastokin run config/reference.yaml --set section.radius=0.016 --set platform.mass=46.28 -o thin.nc
+  elastokin run config/reference.yaml --set integration.initial_state=rest -q -o rest.nc""",
+    "modes": """examples:
+  elastokin modes config/reference.yaml
+  elastokin modes config/reference.yaml --time 0 0.5 1.0 -n 6
+  elastokin modes config/reference.yaml -o modes.nc --vtk modes.vtu""",
+}
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="elastokin", description=__doc__.splitlines()[0])
+    raw = argparse.RawDescriptionHelpFormatter
+    parser = argparse.ArgumentParser(
+        prog="elastokin", description=__doc__.splitlines()[0], formatter_class=raw,
+        epilog=EXAMPLES["run"] + "\n" + EXAMPLES["modes"].split("\n", 1)[1]
+        + "\n\nthe parametric study: snakemake --cores 2 (see README.md)")
     parser.add_argument("--version", action="version", version=f"elastokin {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    overrides = argparse.ArgumentParser(add_help=False)
-    overrides.add_argument("--set", dest="overrides", action="append", default=[],
-                           metavar="KEY=VALUE",
-                           help="override a configuration value, e.g. section.radius=0.002")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--set", dest="overrides", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="override a configuration value, e.g. section.radius=0.002")
+    verbosity = common.add_mutually_exclusive_group()
+    verbosity.add_argument("-q", "--quiet", action="store_true",
+                           help="errors and warnings only, no progress and no result line")
+    verbosity.add_argument("-v", "--verbose", action="store_true",
+                           help="every phase as it starts and ends, also when not on a terminal")
 
-    run = sub.add_parser("run", parents=[overrides], help="simulate one case to a netCDF file")
+    run = sub.add_parser("run", parents=[common], help="simulate one case to a netCDF file",
+                         epilog=EXAMPLES["run"], formatter_class=raw)
     run.add_argument("config", help="case configuration (YAML)")
     run.add_argument("-o", "--output", required=True, help="netCDF file to write")
 
-    modes = sub.add_parser("modes", parents=[overrides],
+    modes = sub.add_parser("modes", parents=[common], epilog=EXAMPLES["modes"],
+                           formatter_class=raw,
                            help="print the lowest natural frequencies (and write the mode "
                                 "shapes)")
     modes.add_argument("config", help="case configuration (YAML)")
@@ -75,6 +102,7 @@ def _warn(caught) -> None:
 
 def _run(args) -> None:
     from .io.atomic import check_output_path
+    from .io.log import phase
     from .io.netcdf import write_dataset
     from .model.config import load_case
     from .solve.case import simulate
@@ -87,9 +115,14 @@ def _run(args) -> None:
         case = load_case(args.config, args.overrides)
         n_steps = case.integration.n_steps(case.trajectory.duration)
         start = clock.perf_counter()
-        result = simulate(case, progress=_Progress(n_steps))
+        progress = _Progress(n_steps, enabled=logging.getLogger("elastokin").isEnabledFor(
+            logging.INFO))
+        result = simulate(case, progress=progress)
     _warn(caught)
-    path = write_dataset(to_dataset(case, result), args.output)
+    with phase(f"{case.name}: writing {args.output}"):
+        path = write_dataset(to_dataset(case, result), args.output)
+    if args.quiet:
+        return
     peak = result.equivalent_stress.max()
     print(f"{case.name}: {n_steps} steps, {result.n_dof} DOF, "
           f"{clock.perf_counter() - start:.2f} s; max |displacement error| "
@@ -99,6 +132,7 @@ def _run(args) -> None:
 
 def _modes(args) -> None:
     from .io.atomic import check_output_path
+    from .io.log import phase
     from .io.netcdf import write_dataset
     from .model.config import load_case
     from .solve.case import frequencies_at
@@ -133,16 +167,22 @@ def _modes(args) -> None:
         raise ElastokinError(f"--n-modes: expected 1…{assembler.n_dof}, got {n_modes}")
     written = []
     if args.output is None and args.vtk is None:
-        freq = frequencies_at(assembler, range(len(times)), n_modes, times)
+        with phase(f"{case.name}: {n_modes} modes at {len(times)} instants"):
+            freq = frequencies_at(assembler, range(len(times)), n_modes, times)
     else:
-        ds = to_modes_dataset(case, modal_analysis(case, times, n_modes, structures))
+        with phase(f"{case.name}: {n_modes} modes and their shapes at {len(times)} instants"):
+            ds = to_modes_dataset(case, modal_analysis(case, times, n_modes, structures))
         freq = ds["natural_frequency"].values
         if args.output is not None:
-            written.append(write_dataset(ds, args.output))
+            with phase(f"{case.name}: writing {args.output}"):
+                written.append(write_dataset(ds, args.output))
         if args.vtk is not None:
             from .present.vtk import write_vtk
 
-            written.append(write_vtk(ds, args.vtk))
+            with phase(f"{case.name}: writing {args.vtk}"):
+                written.append(write_vtk(ds, args.vtk))
+    if args.quiet:
+        return
     print(f"natural frequencies of {case.name!r}, Hz ({assembler.n_dof} DOF)")
     print("mode " + "".join(f"{f't = {t:g} s':>14}" for t in times))
     for i in range(n_modes):
@@ -151,13 +191,32 @@ def _modes(args) -> None:
         print(f"-> {path}")
 
 
+def _log_level(args, stream=sys.stderr) -> int:
+    """What the command shows of the package's log: warnings when quiet or not on a terminal,
+    the phases (INFO) on a terminal, their starts too (DEBUG) when verbose."""
+    if args.quiet:
+        return logging.WARNING
+    if args.verbose:
+        return logging.DEBUG
+    return logging.INFO if stream.isatty() else logging.WARNING
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    logger = logging.getLogger("elastokin")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("elastokin: %(message)s"))
+    previous = logger.level
+    logger.addHandler(handler)
+    logger.setLevel(_log_level(args))
     try:
         {"run": _run, "modes": _modes}[args.command](args)
     except ElastokinError as exc:
         print(f"elastokin: error: {exc}", file=sys.stderr)
         return 2
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(previous)
     return 0
 
 

@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 from joblib import Parallel, delayed
 
+from .io.log import logger, phase
 from .io.netcdf import write_dataset
 from .io.tables import write_table
 from .model.config import build_case
@@ -56,7 +57,7 @@ def _link(source: Path, target: Path) -> None:
 
 
 def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] | None = None,
-              cache: str | Path | None = None, log=print) -> list[Path]:
+              cache: str | Path | None = None, log=None) -> list[Path]:
     """Simulate the cases of one chunk in this process, one after the other: case ``i`` from
     its settings (plain data) into ``outputs[i]``, its full dataset or, where
     ``indicators_only[i]``, its indicators only (:func:`~elastokin.study.indicators.case_indicators`).
@@ -67,13 +68,14 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
     taken from it instead of computed: when one case of a chunk fails (and the workflow removes
     the chunk's outputs), the cases already done are not lost, and a rerun computes only what
     is missing. A failing case does not stop the others; the first error is raised at the end.
-    ``log`` receives one line a case.
+    ``log`` receives one line a case (default: the package's logger, at INFO).
     """
     import time
 
     from .errors import ElastokinError
     from .provenance import source_digest
 
+    log = log or logger.info
     if len(outputs) != len(settings):
         raise ValueError(f"run_chunk: expected one output per case ({len(settings)}), got "
                          f"{len(outputs)}")
@@ -242,11 +244,19 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
     paths = {name: results / "cases" / f"{name}.nc" for name in study.cases}
     todo = {chunk: [n for n in cases if overwrite or not paths[n].exists()]
             for chunk, cases in study.chunks.items()}
-    Parallel(n_jobs=n_jobs)(
+    chunks = [cases for cases in todo.values() if cases]
+    logger.info("study: %d cases to compute in %d chunks (%d already there)",
+                sum(map(len, chunks)), len(chunks), len(paths) - sum(map(len, chunks)))
+    done = Parallel(n_jobs=n_jobs, return_as="generator")(
         delayed(run_chunk)([study.case_settings(n) for n in cases], [paths[n] for n in cases],
                            [study.stores_indicators_only(n) for n in cases])
-        for cases in todo.values() if cases)
+        for cases in chunks)
+    with phase("study: cases"):
+        for k, written in enumerate(done):
+            logger.info("study: chunk %d of %d done (%d cases)", k + 1, len(chunks),
+                        len(written))
 
+    logger.info("study: %d sweeps, indicators and claims", len(study.sweeps))
     sweep_paths, tables = {}, []
     for name, sweep in study.sweeps.items():
         ds = combine_sweep([paths[c] for c in sweep.cases], sweep)
@@ -268,6 +278,7 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
     if study.sensitivity is not None:
         from .study.sensitivity import analyze, sample
 
+        logger.info("study: Sobol indices")
         spec = study.sensitivity
         ds = analyze(spec, sample(spec),
                      sensitivity_outputs([paths[n] for n in study.sensitivity_cases], spec))
@@ -275,6 +286,7 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
     if study.workspace is not None:
         from .solve.workspace import workspace_map_parallel
 
+        logger.info("study: workspace map")
         grid = study.workspace
         ds = workspace_map_parallel(build_case(study.base_settings), grid["x"], grid["y"],
                                     n_modes=grid["n_modes"], n_jobs=n_jobs)
@@ -282,6 +294,7 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
     if figures or report:
         from .present import figures as plotting
 
+        logger.info("study: figures")
         figure_paths = {}
         for name, fig in study.figures.items():
             png, svg = (results / "figures" / f"{name}.{ext}" for ext in ("png", "svg"))
@@ -292,6 +305,7 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
     if report:
         from .present.report import document as report_module
 
+        logger.info("study: report")
         out["report"] = report_module.write_report(
             study_meta(study), paths[BASE], table_path, claims, out["figures"],
             results / "report" / "report.html", results / "report" / "report.pdf",

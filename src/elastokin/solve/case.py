@@ -18,6 +18,7 @@ from ..fe.arrow import solve
 from ..fe.assembly import link_model, structure_history
 from ..fe.elements import BeamProperties
 from ..fe.system import SystemAssembler
+from ..io.log import phase
 from ..model import kinematics
 from ..model.config import Case
 from ..model.materials import Material, Section
@@ -187,16 +188,18 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     integ, mech = case.integration, case.mechanism
     n_steps = integ.n_steps(case.trajectory.duration)
     time = integ.time_step * np.arange(n_steps + 1)
-    poses = nominal_motion(case, time)
-    kin, workspace = limb_kinematics(case, poses)
-    assembler = build_assembler(case, poses, kin)
+    with phase(f"{case.name}: kinematics and structure ({n_steps} steps)"):
+        poses = nominal_motion(case, time)
+        kin, workspace = limb_kinematics(case, poses)
+        assembler = build_assembler(case, poses, kin)
 
     n_modes = case.modal.n_modes
     if n_modes > assembler.n_dof:
         raise ConfigError(f"modal.n_modes: expected at most the model's {assembler.n_dof} DOF, "
                           f"got {n_modes!r}")
     instants = np.unique(np.round(np.linspace(0, n_steps, case.modal.n_instants)).astype(int))
-    freq = frequencies_at(assembler, instants, n_modes, time)
+    with phase(f"{case.name}: modes at {len(instants)} instants"):
+        freq = frequencies_at(assembler, instants, n_modes, time)
 
     if case.damping.frequencies is None:
         f_damp = tuple(frequencies_at(assembler, [0], 2, time)[0])
@@ -214,15 +217,18 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
         u0, v0 = np.zeros(n), np.zeros(n)
         a0 = initial_acceleration(assembler.step(0, damping, loads[0]), u0, v0)
     # the whole trajectory in one compiled loop, and its energy balance in one compiled pass
-    history = integrate_trajectory(assembler, loads, integ.time_step, u0, v0, a0,
-                                   beta=integ.beta, gamma=integ.gamma, damping=damping,
-                                   progress=progress)
+    with phase(f"{case.name}: integration ({n} DOF)"):
+        history = integrate_trajectory(assembler, loads, integ.time_step, u0, v0, a0,
+                                       beta=integ.beta, gamma=integ.gamma, damping=damping,
+                                       progress=progress)
     steps = np.arange(n_steps + 1)
-    balance = energy_balance_trajectory(assembler, history, loads, damping)
-    strains = assembler.strains(history.displacement, steps)
-    sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
-                              G=mech.link_material.shear_modulus, r=mech.section.radius,
-                              formula=case.stress_formula)
+    with phase(f"{case.name}: energy balance"):
+        balance = energy_balance_trajectory(assembler, history, loads, damping)
+    with phase(f"{case.name}: strains and stresses"):
+        strains = assembler.strains(history.displacement, steps)
+        sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
+                                  G=mech.link_material.shear_modulus, r=mech.section.radius,
+                                  formula=case.stress_formula)
     ratio = buckling_ratio(case, strains["axial_strain"], kin.length - mech.cylinder_length)
     notes = validity_warnings(case, history.displacement, kin.length - mech.cylinder_length,
                               ratio, time)
