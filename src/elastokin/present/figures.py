@@ -17,6 +17,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import numpy as np
+
 from ..io.netcdf import read_dataset
 from ..io.tables import read_table
 from ..quantities import (
@@ -35,9 +37,24 @@ from .style import PALETTE, new_figure, save, scaled, style
 # ---- along the path ------------------------------------------------------------------------
 
 
+START_UP = 0.05
+"""Fraction of the path at its start whose transient, where it dwarfs the rest, is drawn in an
+inset of Fig. 2 rather than setting the whole panel's scale."""
+
+
+def _dominates(values, late, factor: float = 3.0) -> bool:
+    """Whether the start (``~late``) of ``values`` exceeds ``factor`` x their largest magnitude
+    over the rest."""
+    if late.all() or not late.any():
+        return False
+    rest = np.nanmax(np.abs(values[late]))
+    return bool(np.nanmax(np.abs(values[~late])) > factor * rest > 0)
+
+
 def errors_time(ds, spec: Figure | None = None):
     """Paper Fig. 2: the platform's displacement, velocity and acceleration errors vs time;
-    translation components and magnitude (left), rotation components (right)."""
+    translation components and magnitude (left), rotation components (right). A start-up
+    transient that dwarfs the rest of a panel (:func:`_dominates`) is drawn in an inset."""
     import seaborn as sns
 
     fig, axes = new_figure(3, 2, (10, 8.5), sharex=True)
@@ -50,13 +67,28 @@ def errors_time(ds, spec: Figure | None = None):
             ax = axes[row, col]
             values = da.transpose("time", "axis").values
             extra = ds[f"{quantity}_magnitude"].values if col == 0 else None
-            factor, shown = scaled(values if extra is None else extra, units)
-            for k, comp in enumerate(comps):
-                ax.plot(t, values[:, k] * factor, color=colors[k], lw=1.0, label=comp)
+            shown_values = values if extra is None else np.column_stack([values, extra])
+            late = t > START_UP * t[-1]
+            startup = _dominates(shown_values, late)
+            factor, shown = scaled(shown_values[late] if startup else shown_values, units)
+            lines = [(values[:, k], {"color": colors[k], "lw": 1.0, "label": comp})
+                     for k, comp in enumerate(comps)]
             if extra is not None:
-                ax.plot(t, extra * factor, color="black", lw=1.3, label="magnitude")
+                lines.append((extra, {"color": "black", "lw": 1.3, "label": "magnitude"}))
+            for y, style_ in lines:
+                ax.plot(t, y * factor, **style_)
+            if startup:     # the start-up transient in an inset, the path at its own scale
+                low, high = np.nanmin(shown_values[late]), np.nanmax(shown_values[late])
+                pad = 0.08 * (high - low or abs(high) or 1.0)
+                ax.set_ylim((low - pad) * factor, (high + pad) * factor)
+                inset = ax.inset_axes([0.36, 0.52, 0.3, 0.42])
+                early = ~late
+                for y, style_ in lines:
+                    inset.plot(t[early], y[early] * factor, **{**style_, "label": None})
+                inset.set_title(f"start-up, t ≤ {START_UP * t[-1]:g} s", fontsize="x-small")
+                inset.tick_params(labelsize="x-small")
             ax.set_ylabel(f"{QUANTITY_LABEL[quantity]} ({shown})")
-            ax.legend(loc="best", fontsize="small", ncol=2)
+            ax.legend(loc="lower left" if startup else "best", fontsize="small", ncol=2)
             if row == 0:
                 ax.set_title("translation of B" if col == 0 else "rotation")
     for ax in axes[-1]:
