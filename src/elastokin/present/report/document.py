@@ -84,7 +84,11 @@ def sensitivity_context(sensitivity: dict | None) -> dict | None:
                "units": str(u)} for n, k, lo, hi, u in zip(
                    ds["parameter"].values, ds["parameter_key"].values, ds["low"].values,
                    ds["high"].values, ds["parameter_units"].values)]
+    names = ({str(n): str(ln) for n, ln in zip(ds["parameter"].values,
+                                                ds["parameter_long_name"].values)}
+             if "parameter_long_name" in ds.coords else {})
     return {"ranking": [{**r, "long_name": str(long_names[r["output"]])} for r in ranking(ds)],
+            "long_names": names,
             "ranges": ranges, "n_cases": int(ds.attrs["n_cases"]),
             "base_samples": [int(n) for n in ds["base_samples"].values],
             "method": ds.attrs.get("method", ""),
