@@ -28,6 +28,13 @@ def fmt(value, digits=4) -> str:
     return str(value)
 
 
+TRAJECTORY_UNITS = {"center": "m", "radius": "m", "angular_rate": "rad/s", "phase": "rad",
+                    "orientation": "rad (α, β, γ)", "position": "m", "start_position": "m",
+                    "end_position": "m", "start_orientation": "rad (α, β, γ)",
+                    "end_orientation": "rad (α, β, γ)"}
+"""Units of the trajectory parameters shown in the report's configuration table."""
+
+
 def configuration_rows(settings: dict) -> list[tuple[str, str, str]]:
     """(quantity, value, units) rows describing the case ``settings`` (plain data)."""
     case = build_case(settings)
@@ -49,7 +56,8 @@ def configuration_rows(settings: dict) -> list[tuple[str, str, str]]:
         ("trajectory", f"{traj.kind}, duration {fmt(traj.duration)} s", ""),
     ]
     for key, value in traj.parameters.items():
-        rows.append((f"trajectory {key.replace('_', ' ')}", fmt(value), ""))
+        rows.append((f"trajectory {key.replace('_', ' ')}", fmt(value),
+                     TRAJECTORY_UNITS.get(key, "—")))
     d, i = case.discretization, case.integration
     rows += [
         ("beam element", (f"{d.element}, {d.elements_per_link} per link, "
@@ -64,7 +72,8 @@ def configuration_rows(settings: dict) -> list[tuple[str, str, str]]:
         ("modal analysis", f"{case.modal.n_modes} modes at {case.modal.n_instants} instants", ""),
         ("stress formula", case.stress_formula, ""),
     ]
-    return rows
+    # a row whose value is a description, not a number, says so in its units column
+    return [(q, v, u or "— (text)") for q, v, u in rows]
 
 
 def joint_rows(settings: dict) -> list[dict]:
