@@ -20,7 +20,8 @@ from .elements import (
     layout,
 )
 
-__all__ = ["recovery_scale", "shape_functions", "strain_recovery"]
+__all__ = ["recovery_scale", "shape_functions", "station_deflection", "station_rows",
+           "strain_recovery"]
 
 
 def shape_functions(kind: ElementKind, xi, derivative: int = 0) -> dict[str, np.ndarray]:
@@ -96,3 +97,33 @@ def recovery_scale(kind: ElementKind, quantity: str | int, L: float | np.ndarray
     d = layout(kind).element_derivative_order
     L = np.asarray(L, dtype=float)
     return L[..., None] ** (d - k)
+
+
+def station_rows(assembler) -> np.ndarray:
+    """Reference interpolation matrices (3, n_stations, N) of a link's local displacement
+    (u, v, w) at its stations from the full link vector ζ with the length scaling applied
+    (ζ_i L_e^d(i)), stations as in :class:`~elastokin.fe.assembly.LinkModel`; ``assembler``
+    is a :class:`~elastokin.fe.system.SystemAssembler` (its link)."""
+    link = assembler.link
+    kind, per = link.kind, len(link.station_fraction) // link.n_elements
+    rows = shape_functions(kind, np.linspace(0.0, 1.0, per + 1))
+    dpn = link.dofs_per_node
+    out = np.zeros((3, link.station_fraction.size, link.n_dof))
+    for c, name in enumerate("uvw"):
+        for e in range(link.n_elements):
+            # the last element also gives its far end, the spherical joint
+            n = per + (1 if e == link.n_elements - 1 else 0)
+            out[c, e * per:e * per + n, e * dpn:(e + 2) * dpn] = rows[name][:n]
+    return out
+
+
+def station_deflection(assembler, q: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """Displacement of the links' centre lines at their stations, fixed frame:
+    (len(k), n_l, n_stations, 3), in the units of the system vectors q (len(k), n_dof) at
+    instants k."""
+    k = np.asarray(k)
+    zeta = assembler.link_dofs(q, k)
+    d = np.asarray(layout(assembler.link.kind).derivative_order, float)
+    scaled = zeta * assembler.structure.element_length[k][..., None] ** assembler.link.tiled(d)
+    local = np.einsum("csn,kln->klsc", station_rows(assembler), scaled)
+    return np.einsum("klab,klsb->klsa", assembler.structure.frames[k], local)

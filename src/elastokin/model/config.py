@@ -82,6 +82,17 @@ class ModelOptions:
     geometric_stiffness: bool = False
 
 
+@dataclass(frozen=True)
+class Output:
+    """What a case dataset keeps beyond its histories (case key ``output``).
+
+    ``centre_line_every``: the links' deflected centre lines every this many steps and at the
+    last step (0: not kept).
+    """
+
+    centre_line_every: int = 0
+
+
 @dataclass(frozen=True, eq=False)
 class Case:
     """A validated case: the mechanism (model) and how to analyse it.
@@ -100,6 +111,7 @@ class Case:
     stress_formula: StressFormula
     settings: dict
     model: ModelOptions = ModelOptions()
+    output: Output = Output()
 
     @property
     def text(self) -> str:
@@ -324,4 +336,5 @@ def build_case(settings: dict) -> Case:
         stress_formula=settings["stress"]["formula"],
         settings=settings,
         model=ModelOptions(**settings.get("model", {})),
+        output=Output(**settings.get("output", {})),
     )

@@ -231,3 +231,64 @@ def animate_mode(dataset, path, mode: int = 1, k: int = 0, amplitude: float | No
         out = atomic_write(path, lambda tmp: movie.save(tmp, writer=writer))
     plt.close(fig)
     return out
+
+
+def deformed_outline(ds, k: int = -1, scale: float = 1.0) -> RobotOutline:
+    """The robot of a case dataset that keeps its centre lines (case key
+    ``output.centre_line_every``) at kept instant ``k``, its elastic displacements multiplied
+    by ``scale`` (1: true size; 0: undeformed)."""
+    if "link_deflection" not in ds:
+        raise ValueError("the case dataset keeps no centre lines: run it with "
+                         "output.centre_line_every > 0")
+    t = ds["centre_line_time"].values[k]
+    links = ds["link_centre_line"].isel(centre_line_time=k).values
+    links = links + scale * ds["link_deflection"].isel(centre_line_time=k).values
+    centre = (ds["platform_position"].sel(time=t).values
+              + scale * ds["displacement_error"].sel(time=t).values)
+    return RobotOutline(ds["base_point"].values, ds["cylinder_exit"].isel(
+        centre_line_time=k).values, links, centre)
+
+
+def deformed_figure(ds, instants=(0, -1), amplitude: float | None = None):
+    """The case's robot deformed at its kept instants ``instants`` (indices of
+    ``centre_line_time``) over the undeformed robot, the displacements magnified so that the
+    largest over these instants is drawn at ``amplitude`` (m; default a round tenth of the
+    robot's size, :func:`display_amplitude`); the factor is printed on each panel."""
+    import matplotlib.pyplot as plt
+
+    still = [deformed_outline(ds, k, 0.0) for k in instants]
+    size = float(np.ptp(still[0].points(), axis=0).max())
+    if amplitude is None:
+        raw = AMPLITUDE_FRACTION * size
+        exponent = math.floor(math.log10(raw))
+        amplitude = min((m * 10.0**e for e in (exponent, exponent + 1) for m in (1, 2, 5)),
+                        key=lambda a: abs(math.log(a / raw)))
+    largest = max(float(np.abs(ds["link_deflection"].isel(centre_line_time=k)).max())
+                  for k in instants) or 1.0
+    factor = amplitude / largest
+    fig = plt.figure(figsize=(5.4 * len(instants), 4.8), constrained_layout=True)
+    for i, (k, base) in enumerate(zip(instants, still), start=1):
+        ax = fig.add_subplot(1, len(instants), i, projection="3d")
+        moved = deformed_outline(ds, k, factor)
+        draw_robot(ax, base, "0.6", faded=True)
+        draw_robot(ax, moved, "C3", labels=True)
+        t = float(ds["centre_line_time"].values[k])
+        _frame_axes(ax, [base, moved], f"t = {t:.3g} s: displacements × {factor:.3g}\n"
+                    f"(largest {largest * 1e6:.3g} µm drawn as {amplitude * 1e3:g} mm)")
+    return fig
+
+
+def draw_deformed(dataset, png, svg=None, instants=(0, -1), dpi: int = 150):
+    """Draw :func:`deformed_figure` of a case dataset (path or Dataset) into ``png`` (and
+    ``svg``); returns the paths written."""
+    import matplotlib.pyplot as plt
+
+    ds = read_dataset(dataset) if isinstance(dataset, (str, os.PathLike)) else dataset
+    axes_style, context = style()
+    with axes_style, context:
+        fig = deformed_figure(ds, instants)
+        fig.suptitle(f"The robot deformed along its path ({ds.attrs.get('case', '')})",
+                     fontsize="large")
+        paths = save(fig, png, svg, dpi)
+    plt.close(fig)
+    return paths

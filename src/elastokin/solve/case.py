@@ -17,6 +17,7 @@ from ..errors import ConfigError
 from ..fe.arrow import solve
 from ..fe.assembly import link_model, structure_history
 from ..fe.elements import BeamProperties
+from ..fe.recovery import station_deflection
 from ..fe.system import SystemAssembler
 from ..io.log import phase
 from ..model import kinematics
@@ -54,6 +55,7 @@ class CaseResult:
     rayleigh: tuple[float, float]      # (a 1/s, b s): C = a M + b K
     damping_frequencies: tuple[float, float]   # Hz, where the damping ratios hold
     n_dof: int
+    centre_lines: dict | None = None   # output.centre_line_every: the links' deflected lines
 
 
 def beam_properties(material: Material, section: Section) -> BeamProperties:
@@ -235,6 +237,10 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     for note in notes:
         warnings.warn(note, ModelValidityWarning, stacklevel=2)
     actuator, constraint = rigid_actuator_forces(case, poses, kin)
+    centre_lines = None
+    if case.output.centre_line_every:
+        centre_lines = centre_lines_at(case, assembler, kin, history.displacement,
+                                       case.output.centre_line_every)
     return CaseResult(
         time=time,
         platform_position=poses.position,
@@ -256,4 +262,21 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
         rayleigh=(a, b),
         damping_frequencies=tuple(float(f) for f in f_damp),
         n_dof=n,
+        centre_lines=centre_lines,
     )
+
+
+def centre_lines_at(case: Case, assembler: SystemAssembler, kin, displacement: np.ndarray,
+                    every: int) -> dict:
+    """The links' undeformed centre lines and their elastic displacement (fixed frame, m) at
+    every ``every``-th step and the last: ``step`` (n_k,), ``centre_line`` and ``deflection``
+    (n_k, n_l, n_s, 3), ``cylinder_exit`` (n_k, n_l, 3)."""
+    n_t = displacement.shape[0]
+    steps = np.unique(np.r_[np.arange(0, n_t, every), n_t - 1])
+    l_o = case.mechanism.cylinder_length
+    exposed = kin.length[steps] - l_o
+    along = l_o + exposed[..., None] * assembler.link.station_fraction
+    line = (case.mechanism.base_points[None, :, None]
+            + along[..., None] * kin.direction[steps][:, :, None])
+    return {"step": steps, "centre_line": line, "cylinder_exit": line[:, :, 0],
+            "deflection": station_deflection(assembler, displacement[steps], steps)}

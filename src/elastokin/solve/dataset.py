@@ -122,6 +122,20 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
         data_vars["constraint_force"] = _var(
             ("time", "revolute_limb"), result.constraint_force, "N",
             "rigid-body constraint force along the revolute axis at the spherical joint")
+    if result.centre_lines is not None:
+        lines = result.centre_lines
+        coords["centre_line_time"] = ("centre_line_time", result.time[lines["step"]], {
+            "units": "s", "long_name": "time of a kept centre line", "standard_name": "time"})
+        line_dims = ("centre_line_time", "limb", "station", "axis")
+        data_vars.update(
+            base_point=_var(("limb", "axis"), mech.base_points, "m", "base joint centre A_m"),
+            cylinder_exit=_var(("centre_line_time", "limb", "axis"), lines["cylinder_exit"],
+                               "m", "cylinder exit C_m, where the flexible link is clamped"),
+            link_centre_line=_var(line_dims, lines["centre_line"], "m",
+                                  "undeformed centre line of the link at the stations"),
+            link_deflection=_var(line_dims, lines["deflection"], "m",
+                                 "elastic displacement of the link's centre line",
+                                 description="fixed frame, at the stations"))
     a, b = result.rayleigh
     attrs = {
         **global_attributes(f"elastokin KED case {case.name!r}",

@@ -30,8 +30,7 @@ import xarray as xr
 
 from .._version import __version__
 from ..errors import ConfigError
-from ..fe.elements import layout
-from ..fe.recovery import shape_functions
+from ..fe.recovery import station_deflection
 from ..fe.system import SystemAssembler
 from ..model.config import Case
 from ..model.motion import limb_kinematics, nominal_motion
@@ -94,35 +93,6 @@ def modal_analysis(case: Case, times, n_modes: int, structures: tuple | None = N
         freq[k], vectors[k] = natural_frequencies(K, M, n_modes, modes=True,
                                                   where=f"t = {t:.4g} s")
     return ModalAnalysis(times, freq, vectors, assembler, kin, poses.position)
-
-
-def station_rows(assembler: SystemAssembler) -> np.ndarray:
-    """Reference interpolation matrices (3, n_stations, N) of a link's local displacement
-    (u, v, w) at its stations from the full link vector ζ with the length scaling applied
-    (ζ_i L_e^d(i)), stations as in :class:`~elastokin.fe.assembly.LinkModel`."""
-    link = assembler.link
-    kind, per = link.kind, len(link.station_fraction) // link.n_elements
-    rows = shape_functions(kind, np.linspace(0.0, 1.0, per + 1))
-    dpn = link.dofs_per_node
-    out = np.zeros((3, link.station_fraction.size, link.n_dof))
-    for c, name in enumerate("uvw"):
-        for e in range(link.n_elements):
-            # the last element also gives its far end, the spherical joint
-            n = per + (1 if e == link.n_elements - 1 else 0)
-            out[c, e * per:e * per + n, e * dpn:(e + 2) * dpn] = rows[name][:n]
-    return out
-
-
-def station_deflection(assembler: SystemAssembler, q: np.ndarray, k: np.ndarray) -> np.ndarray:
-    """Displacement of the links' centre lines at their stations, fixed frame:
-    (len(k), n_l, n_stations, 3), in the units of the system vectors q (len(k), n_dof) at
-    instants k."""
-    k = np.asarray(k)
-    zeta = assembler.link_dofs(q, k)
-    d = np.asarray(layout(assembler.link.kind).derivative_order, float)
-    scaled = zeta * assembler.structure.element_length[k][..., None] ** assembler.link.tiled(d)
-    local = np.einsum("csn,kln->klsc", station_rows(assembler), scaled)
-    return np.einsum("klab,klsb->klsa", assembler.structure.frames[k], local)
 
 
 def _normalised(analysis: ModalAnalysis, k: int):

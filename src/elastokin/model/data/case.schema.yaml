@@ -167,6 +167,17 @@ properties:
     required: [formula]
     properties:
       formula: {enum: [exact, paper]}
+  output:
+    type: object
+    additionalProperties: false
+    description: what a case dataset keeps beyond its histories; an absent key keeps nothing more
+    properties:
+      centre_line_every:
+        type: integer
+        minimum: 0
+        description: >
+          keep the links' deflected centre lines (fixed frame) every this many steps and at
+          the last step (0, the default: not kept)
   model:
     type: object
     additionalProperties: false
