@@ -21,7 +21,9 @@ def test_model_variant_table_of_a_short_case():
     settings = apply_overrides(read_settings("config/reference.yaml"),
                                ["trajectory.duration=0.02", "modal.n_instants=3"])
     table = model_variants(settings)
-    assert list(table["variant"]) == ["default", "geometric_stiffness"]
+    assert list(table["variant"]) == ["default", "geometric_stiffness", "default_hermite3",
+                                      "shear_deformation"]
+    assert list(table["reference"]) == ["default", "default", "default", "default_hermite3"]
     today = simulate(build_case(settings))
     default = table.iloc[0]
     assert default["f1_min_hz"] == today.natural_frequency[:, 0].min()
@@ -32,6 +34,12 @@ def test_model_variant_table_of_a_short_case():
     # tension and compression of |P| ~ 150 N against ~8 MN buckling loads: tiny, but not zero
     for column in ("f1_min_change", "peak_displacement_change", "peak_stress_change"):
         assert 0 < abs(option[column]) < 1e-4, column
+    # Timoshenko against Euler-Bernoulli, both hermite3: shear and rotary inertia only soften
+    # (Timoshenko frequencies lie below Euler-Bernoulli's); the whole-link shear parameter
+    # 12 EI/(κ G A ℓ²) ≈ 0.03 bounds the relative change of a bending frequency
+    shear = table.iloc[3]
+    assert -0.03 < shear["f1_min_change"] < -1e-4
+    assert 0 < abs(shear["peak_stress_change"]) < 0.03
     rows = model_variants_context(table)
-    assert [r["variant"] for r in rows] == ["default", "geometric_stiffness"]
+    assert [r["variant"] for r in rows][:2] == ["default", "geometric_stiffness"]
     assert rows[0]["f1_change"] == "+0.00e+00" and rows[1]["description"]

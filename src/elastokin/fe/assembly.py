@@ -41,6 +41,9 @@ from . import elements, geometric
 from .arrow import half_bandwidth, lower_band
 from .elements import BeamProperties
 from .recovery import strain_recovery
+from .shear_link import ShearTables, ShearTerms, shear_tables, shear_terms
+from .stacks import power_stack as _power_stack
+from .stacks import station_matrix as _station_matrix
 
 STRAIN_ORDERS = {"axial_strain": 1, "curvature_v": 2, "curvature_w": 2, "twist_rate": 1}
 """The strains recovered along a link and the derivative of the field each one is."""
@@ -67,6 +70,7 @@ class LinkModel:
     node_fraction: np.ndarray      # (n_nodes,) position of each node along the link, 0…1
     station_fraction: np.ndarray   # (n_stations,) stress stations along the link, 0…1
     recovery: dict                 # quantity -> (n_stations, N) reference recovery matrix
+    shear: ShearTerms | None = None  # shear-deformable bending (M̂, K̂ then axial + torsion)
 
     @property
     def n_dof(self) -> int:
@@ -120,8 +124,13 @@ def field_major(kind: str, indices: np.ndarray) -> np.ndarray:
 
 @lru_cache(maxsize=32)
 def link_model(kind: str, n_elements: int, props: BeamProperties,
-               stations_per_element: int = 2) -> LinkModel:
+               stations_per_element: int = 2, shear_coefficient: float | None = None
+               ) -> LinkModel:
     """Assemble the reference matrices of a link and its constraint bookkeeping.
+
+    With ``shear_coefficient`` κ (``hermite3`` only) the link's bending is shear-deformable
+    (:mod:`elastokin.fe.timoshenko`): M̂, K̂ hold the axial and torsion fields and
+    :attr:`LinkModel.shear` the weighted bending terms.
 
     Cached: the same arguments return the same (immutable, read-only arrays) model, so that
     its :attr:`LinkModel.tables` are built once per process.
@@ -131,6 +140,12 @@ def link_model(kind: str, n_elements: int, props: BeamProperties,
     n_nodes = n_elements + 1
     N = dpn * n_nodes
     Me, Ke = elements.reference_matrices(kind)
+    if shear_coefficient is not None:
+        if kind != "hermite3":
+            raise ValueError(f"shear-deformable links need the hermite3 element, got {kind!r}")
+        from .timoshenko import base_matrices
+
+        Me, Ke = base_matrices()
     M_hat, K_hat = np.zeros((N, N)), np.zeros((N, N))
     for e in range(n_elements):
         idx = slice(e * dpn, (e + 2) * dpn)
@@ -147,20 +162,17 @@ def link_model(kind: str, n_elements: int, props: BeamProperties,
     xi = np.linspace(0.0, 1.0, stations_per_element + 1)
     rows = strain_recovery(kind, xi)
     n_st = n_elements * stations_per_element + 1
-    recovery = {}
-    for quantity in STRAIN_ORDERS:
-        B = np.zeros((n_st, N))
-        for e in range(n_elements):
-            # the last element also contributes its far end (the spherical joint)
-            k = stations_per_element + (1 if e == n_elements - 1 else 0)
-            B[e * stations_per_element: e * stations_per_element + k,
-              e * dpn:(e + 2) * dpn] = rows[quantity][:k]
-        recovery[quantity] = _read_only(B)
+    recovery = {quantity: _read_only(_station_matrix(rows[quantity], n_elements,
+                                                     stations_per_element, dpn))
+                for quantity in STRAIN_ORDERS}
+    shear = None if shear_coefficient is None else shear_terms(
+        shear_coefficient, n_elements, xi, stations_per_element)
     return LinkModel(
         kind=kind, n_elements=n_elements, props=props, dofs_per_node=dpn,
         M_hat=_read_only(M_hat), K_hat=_read_only(K_hat), free=_read_only(free),
         tip=_read_only(np.array(tip)), node_fraction=_read_only(np.linspace(0.0, 1.0, n_nodes)),
         station_fraction=_read_only(np.linspace(0.0, 1.0, n_st)), recovery=recovery,
+        shear=shear,
     )
 
 
@@ -288,22 +300,6 @@ def length_monomials(link: LinkModel) -> tuple[np.ndarray, np.ndarray, np.ndarra
             link.tiled(d - p / 2))
 
 
-def _power_stack(A_hat, c, e, free, tip, w) -> tuple[np.ndarray, np.ndarray]:
-    """(powers (P,), stack (P, n_cols)): the blocks of diag(c L^e) Â diag(c L^e) as
-    Σ_p L^p B_p, each row B_p flattened as [free-free lower band (n_f, w + 1), free-tip
-    (n_f, 3), tip-tip (3, 3)]."""
-    exponent = e[:, None] + e[None, :]
-    scaled = c[:, None] * A_hat * c[None, :]
-    powers = np.unique(exponent[A_hat != 0])
-
-    def flat(A):
-        return np.concatenate([lower_band(A[np.ix_(free, free)], w).ravel(),
-                               A[np.ix_(free, tip)].ravel(), A[np.ix_(tip, tip)].ravel()])
-
-    values, exponents = flat(scaled), flat(exponent)
-    return powers, np.where(exponents == powers[:, None], values, 0.0)
-
-
 @dataclass(frozen=True, eq=False)
 class SolverTables:
     """What the solver needs of a link, independent of the instant (see :func:`solver_tables`).
@@ -328,6 +324,7 @@ class SolverTables:
     K_band: np.ndarray
     free_position: np.ndarray
     tip_position: np.ndarray
+    shear: ShearTables | None = None
 
 
 def solver_tables(link: LinkModel) -> SolverTables:
@@ -340,6 +337,9 @@ def solver_tables(link: LinkModel) -> SolverTables:
     # being c_K L_e^p over the stiffness powers and c_M L_e^p over the mass powers
     c_t, e_t, c_s, e_s = length_monomials(link)
     w = max(half_bandwidth(M_blocks[0]), half_bandwidth(K_blocks[0]))
+    terms = () if link.shear is None else (*link.shear.M_terms, *link.shear.K_terms)
+    for A in terms:
+        w = max(w, half_bandwidth(A[np.ix_(f, f)]))
     p_K, stack_K = _power_stack(link.K_hat, c_s, e_s, f, c, w)
     p_M, stack_M = _power_stack(link.M_hat, c_t, e_t, f, c, w)
 
@@ -347,13 +347,16 @@ def solver_tables(link: LinkModel) -> SolverTables:
     order = field_major(link.kind, np.arange(link.n_dof)).astype(np.int64)
     position = np.argsort(order)
     M_o, K_o = link.M_hat[np.ix_(order, order)], link.K_hat[np.ix_(order, order)]
-    w_o = max(half_bandwidth(M_o), half_bandwidth(K_o))
+    w_o = max(half_bandwidth(M_o), half_bandwidth(K_o),
+              *(half_bandwidth(A[np.ix_(order, order)]) for A in terms))
     return SolverTables(
         M_blocks=M_blocks, K_blocks=K_blocks, w=w, powers=np.concatenate([p_K, p_M]),
         is_mass=np.concatenate([np.zeros(p_K.size), np.ones(p_M.size)]),
         stack=np.concatenate([stack_K, stack_M]), order=order,
         M_band=lower_band(M_o, w_o), K_band=lower_band(K_o, w_o),
-        free_position=position[f].astype(np.int64), tip_position=position[c].astype(np.int64))
+        free_position=position[f].astype(np.int64), tip_position=position[c].astype(np.int64),
+        shear=None if link.shear is None else shear_tables(
+            link.shear, length_monomials(link), f, c, w, order, w_o))
 
 
 @dataclass(frozen=True, eq=False)

@@ -57,6 +57,11 @@ class KernelArrays:
     Gr: np.ndarray
     geometric_exponent: np.ndarray
     element_position: np.ndarray
+    shear_M_band: np.ndarray
+    shear_K_band: np.ndarray
+    shear_root_mass: np.ndarray
+    shear_root_stiffness: np.ndarray
+    shear_plane: np.ndarray
 
 
 class SystemAssembler:
@@ -68,6 +73,10 @@ class SystemAssembler:
     its terms P_e L_e^p are further columns of the length powers that weight the stacked
     blocks (:attr:`~elastokin.fe.assembly.LinkModel.geometric`). The Rayleigh damping stays
     C_q = a M_q + b K_q of the elastic stiffness (:class:`KedStep`).
+
+    With a shear-deformable link (:attr:`~elastokin.fe.assembly.LinkModel.shear`) the bending
+    terms' weights a_j(L_e) L_e^p are further columns of the length powers, and each product
+    adds the terms Σ_j diag(t_j) M̂_j diag(t_j) with t_j = t √a_j (:meth:`term_scales`).
     """
 
     def __init__(self, link: LinkModel, structure: StructureHistory,
@@ -85,6 +94,9 @@ class SystemAssembler:
         self._stack, self._is_mass = self._tables.stack, self._tables.is_mass
         self._is_geometric = np.zeros(self._tables.powers.size)
         self.axial_force = None
+        self._shear_roots = None
+        if link.shear is not None:
+            self._add_shear()
         if axial_force is not None:
             self._add_geometric(np.asarray(axial_force, dtype=float))
         # contiguous arrays for the kernels
@@ -106,6 +118,39 @@ class SystemAssembler:
         self._is_mass = np.concatenate([self._is_mass, np.zeros(n_g)])
         self._is_geometric = np.concatenate([self._is_geometric, np.ones(n_g)])
 
+    def _add_shear(self) -> None:
+        from .timoshenko import term_weights
+
+        link, Le = self.link, self.structure.element_length
+        weights = term_weights(link.props, link.shear.kappa, Le)
+        shape = Le.shape + (link.shear.n_terms, 3)
+        mass, stiffness = np.zeros(shape), np.zeros(shape)
+        for plane, field in ((1, "bending_v"), (2, "bending_w")):
+            mass[..., plane] = np.moveaxis(weights[field][0], 0, -1)
+            stiffness[..., plane] = np.moveaxis(weights[field][1], 0, -1)
+        self._shear_roots = (np.sqrt(mass), np.sqrt(stiffness))
+        sht = self._tables.shear
+        of_row = np.where(sht.is_mass > 0, mass[..., sht.term, sht.plane],
+                          stiffness[..., sht.term, sht.plane])
+        self._length_powers = np.concatenate(
+            [self._length_powers, Le[..., None] ** sht.power * of_row], axis=-1)
+        self._stack = np.concatenate([self._stack, sht.stack])
+        self._is_mass = np.concatenate([self._is_mass, sht.is_mass])
+        self._is_geometric = np.concatenate([self._is_geometric, np.zeros(sht.power.size)])
+
+    def term_scales(self, j: int, k) -> tuple[np.ndarray, np.ndarray]:
+        """(t_j, s_j) (..., n_l, N) of the shear term j at instant(s) k: the scale vectors
+        times the root of the term's weight in each DOF's bending plane (0 off bending)."""
+        plane = self.link.shear.plane
+        root_m, root_s = self._shear_roots
+        return (self._t[k] * root_m[k][..., j, :][..., plane],
+                self._s[k] * root_s[k][..., j, :][..., plane])
+
+    @property
+    def n_terms(self) -> int:
+        """Number of weighted shear terms (0 for an Euler-Bernoulli link)."""
+        return 0 if self.link.shear is None else self.link.shear.n_terms
+
     @property
     def n_dof(self) -> int:
         n_l = self.structure.element_length.shape[1]
@@ -119,6 +164,15 @@ class SystemAssembler:
         geo = self.link.geometric
         c = np.ascontiguousarray
         axial = np.zeros((0, 0, 0)) if self.axial_force is None else self.axial_force
+        if self._shear_roots is None:
+            N = self.link.n_dof
+            sh_M = sh_K = np.zeros((0, N, tables.M_band.shape[1]))
+            root_m = root_s = np.zeros((0, 0, 0, 3))
+            plane = np.zeros(N, dtype=np.int64)
+        else:
+            sh_M, sh_K = tables.shear.M_band, tables.shear.K_band
+            root_m, root_s = self._shear_roots
+            plane = self.link.shear.plane
         return KernelArrays(
             length_powers=c(self._length_powers, dtype=float),
             is_mass=c(self._is_mass, dtype=float), is_geometric=c(self._is_geometric, float),
@@ -130,7 +184,10 @@ class SystemAssembler:
             axial_force=c(axial, dtype=float),
             element_length=c(self.structure.element_length, dtype=float),
             Gr=c(geo.Gr, dtype=float), geometric_exponent=c(geo.exponent, dtype=float),
-            element_position=geo.element_position)
+            element_position=geo.element_position,
+            shear_M_band=c(sh_M, dtype=float), shear_K_band=c(sh_K, dtype=float),
+            shear_root_mass=c(root_m, dtype=float), shear_root_stiffness=c(root_s, dtype=float),
+            shear_plane=c(plane, dtype=np.int64))
 
     def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""
@@ -152,6 +209,13 @@ class SystemAssembler:
         T = self.structure.transfer[k]
         M = self._arrow(self._M, t, T, self.structure.platform_mass[k])
         K = self._arrow(self._K, s, T, np.zeros((6, 6)))
+        f, c = self.link.free, self.link.tip
+        for j in range(self.n_terms):
+            tj, sj = self.term_scales(j, k)
+            Mj, Kj = self.link.shear.M_terms[j], self.link.shear.K_terms[j]
+            blocks = [(A[np.ix_(f, f)], A[np.ix_(f, c)], A[np.ix_(c, c)]) for A in (Mj, Kj)]
+            M = M + self._arrow(blocks[0], tj, T, np.zeros((6, 6)))
+            K = K + self._arrow(blocks[1], sj, T, np.zeros((6, 6)))
         return M, K
 
     def combined(self, k: int, c_mass: float, c_stiffness: float,
@@ -193,6 +257,9 @@ class SystemAssembler:
         """Q_q at every instant, (n_t, n_dof), batched (see :meth:`load`)."""
         g = self.structure.link_load_field
         F = self._t * self._through("M", self._t * g)
+        for j in range(self.n_terms):
+            tj = self.term_scales(j, slice(None))[0]
+            F = F + tj * ((tj * g) @ self.link.shear.M_terms[j].T)
         T = self.structure.transfer
         Q0 = self.structure.platform_load + np.einsum("tkai,tka->ti", T, F[:, :, self.link.tip])
         return np.concatenate([Q0, F[:, :, self.link.free].reshape(len(F), -1)], axis=1)
@@ -207,6 +274,11 @@ class SystemAssembler:
         K includes the geometric stiffness if the assembler has axial forces."""
         t, s = self.scales(k)
         K = s[:, :, None] * self.link.K_hat * s[:, None, :]
+        M = t[:, :, None] * self.link.M_hat * t[:, None, :]
+        for j in range(self.n_terms):
+            tj, sj = self.term_scales(j, k)
+            M = M + tj[:, :, None] * self.link.shear.M_terms[j] * tj[:, None, :]
+            K = K + sj[:, :, None] * self.link.shear.K_terms[j] * sj[:, None, :]
         if self.axial_force is not None:
             dpn = self.link.dofs_per_node
             Le = self.structure.element_length[k]
@@ -214,7 +286,7 @@ class SystemAssembler:
             for e in range(self.link.n_elements):
                 idx = slice(e * dpn, (e + 2) * dpn)
                 K[:, idx, idx] += KG[:, e]
-        return t[:, :, None] * self.link.M_hat * t[:, None, :], K
+        return M, K
 
     def geometric_link_product(self, zeta: np.ndarray, k: np.ndarray) -> np.ndarray:
         """K_G,m ζ_m of every link at instants k: zeta (len(k), n_l, N) full link vectors, the
@@ -244,7 +316,12 @@ class SystemAssembler:
         """Full-link consistent loads (n_l, N) at instant k: gravity and the rigid-body inertia
         load of paper (6), F_3 = −M_e δ̈_r, in the local frames."""
         t = self.scales(k)[0] if mass_scale is None else mass_scale
-        return t * self._through("M", t * self.structure.link_load_field[k])
+        g = self.structure.link_load_field[k]
+        F = t * self._through("M", t * g)
+        for j in range(self.n_terms if mass_scale is None else 0):
+            tj = self.term_scales(j, k)[0]
+            F = F + tj * ((tj * g) @ self.link.shear.M_terms[j].T)
+        return F
 
     def load(self, k: int, mass_scale: np.ndarray | None = None) -> np.ndarray:
         """Q_q at instant k: the links' consistent loads (:meth:`link_loads`), the loads at the
@@ -278,6 +355,13 @@ class SystemAssembler:
             tables.tip_position, pick(self._transfer),
             pick(self._platform_mass) if mass else np.zeros((0, 6, 6)),
             np.ascontiguousarray(q, dtype=float))
+        for j in range(self.n_terms):
+            tj, sj = self.term_scales(j, k)
+            out += link_kernels.link_product_along(
+                np.ascontiguousarray(tj if mass else sj), tables.order,
+                (tables.shear.M_band if mass else tables.shear.K_band)[j],
+                tables.free_position, tables.tip_position, pick(self._transfer),
+                np.zeros((0, 6, 6)), np.ascontiguousarray(q, dtype=float))
         if not mass and self.axial_force is not None:
             out += self.geometric_product(np.asarray(q, dtype=float), k)
         return out
@@ -313,6 +397,17 @@ class SystemAssembler:
         for quantity, order in STRAIN_ORDERS.items():
             scaled = zeta * Le ** (d - order)
             out[quantity] = self._through(quantity, scaled)
+        if self.link.shear is not None:
+            # Timoshenko curvature θ′ = v″_EB / (1 + Φ) + Φ/(1 + Φ) (θ_b − θ_a)/L_e
+            from .timoshenko import shear_parameter
+
+            phi = shear_parameter(self.link.props, self.link.shear.kappa,
+                                  self.structure.element_length[k])
+            scaled = zeta * Le ** (d - 2)
+            for quantity, field in (("curvature_v", "bending_v"), ("curvature_w", "bending_w")):
+                R = self.link.shear.recovery[quantity]
+                out[quantity] = (out[quantity] + phi[field][..., None] * (scaled @ R.T)) \
+                    / (1.0 + phi[field][..., None])
         return out
 
 
@@ -347,6 +442,13 @@ class KedStep:
                                        tables.K_band, tables.free_position, tables.tip_position,
                                        asm._transfer[k], asm._platform_mass[k], xm, xd, xk,
                                        self.a, self.b)
+        for j in range(asm.n_terms):
+            tj, sj = asm.term_scales(j, k)
+            y = y + link_kernels.link_products(
+                np.ascontiguousarray(tj), np.ascontiguousarray(sj), tables.order,
+                tables.shear.M_band[j], tables.shear.K_band[j], tables.free_position,
+                tables.tip_position, asm._transfer[k], np.zeros((6, 6)), xm, xd, xk,
+                self.a, self.b)
         if asm.axial_force is not None and x_stiffness is not None:
             y = y + asm.geometric_product(xk[None], np.array([k]))[0]
         return y

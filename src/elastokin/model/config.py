@@ -77,9 +77,15 @@ class ModelOptions:
 
     ``geometric_stiffness``: each link is stiffened (tension) or softened (compression) by its
     axial force of the nominal loads along the path (docs/model.md §7.3).
+
+    ``shear_deformation``: Timoshenko links, shear strain and rotary inertia of bending
+    (docs/model.md §4.6), with the ``hermite3`` element only; ``shear_coefficient`` κ, a number
+    or ``"cowper"`` (6(1 + ν)/(7 + 6ν) of the solid circle, ν of the link material).
     """
 
     geometric_stiffness: bool = False
+    shear_deformation: bool = False
+    shear_coefficient: float | str = "cowper"
 
 
 @dataclass(frozen=True, eq=False)
@@ -307,6 +313,15 @@ def build_case(settings: dict) -> Case:
     if freqs != "auto" and not freqs[0] < freqs[1]:
         raise ConfigError(f"damping.frequencies: expected two increasing frequencies in Hz, got "
                           f"{freqs!r}")
+
+    model = settings.get("model", {})
+    if model.get("shear_deformation") and settings["discretization"]["element"] != "hermite3":
+        raise ConfigError("model.shear_deformation: needs discretization.element = hermite3 (no "
+                          f"shear-deformable {settings['discretization']['element']} element), "
+                          "got model.shear_deformation = true")
+    if model.get("shear_deformation") and model.get("geometric_stiffness"):
+        raise ConfigError("model.shear_deformation: not available together with "
+                          "model.geometric_stiffness (no shear-deformable geometric stiffness)")
 
     _check_plausible(settings, mechanism)
     _check_resources(settings, n_steps)

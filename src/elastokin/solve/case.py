@@ -73,7 +73,8 @@ def build_assembler(case: Case, poses, kin) -> SystemAssembler:
     """The system assembler of the case along the given motion."""
     mech, disc = case.mechanism, case.discretization
     props = beam_properties(mech.link_material, mech.section)
-    link = link_model(disc.element, disc.elements_per_link, props, disc.stations_per_element)
+    link = link_model(disc.element, disc.elements_per_link, props, disc.stations_per_element,
+                      shear_coefficient(case))
     structure = structure_history(link, mech, poses, kin)
     assembler = SystemAssembler(link, structure)
     if case.model.geometric_stiffness:
@@ -82,6 +83,18 @@ def build_assembler(case: Case, poses, kin) -> SystemAssembler:
         # the links' axial forces of the nominal loads, instant by instant (docs/model.md §7.3)
         assembler = SystemAssembler(link, structure, static_axial_forces(assembler))
     return assembler
+
+
+def shear_coefficient(case: Case) -> float | None:
+    """κ of the case's shear-deformable links (docs/model.md §4.6), or None (Euler-Bernoulli)."""
+    if not case.model.shear_deformation:
+        return None
+    kappa = case.model.shear_coefficient
+    if kappa == "cowper":
+        from ..fe.timoshenko import cowper_coefficient
+
+        return cowper_coefficient(case.mechanism.link_material.poisson_ratio)
+    return float(kappa)
 
 
 def frequencies_at(assembler: SystemAssembler, instants, n_modes: int, time) -> np.ndarray:

@@ -33,16 +33,22 @@ from .newmark import EnergyBalance, NewmarkResult, Rayleigh
 @njit(cache=True)
 def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers, stack, n_f, w,
                   transfer, platform_mass, t, s, order, M_band, K_band, free, tip,
-                  c, c_mass, ray_a, ray_b):
+                  c, c_mass, ray_a, ray_b, sh_M_band, sh_K_band, sh_root_m, sh_root_s,
+                  sh_plane):
     """Steps ``first`` … ``last − 1`` → ``first + 1`` … ``last`` of the Newmark integration of
     the KED system, in place in U, V, A (n_t, n_dof), from the state in row ``first``.
 
     ``c`` holds a_0 … a_5, dt (1 − γ), dt γ; ``weights_of_powers`` (P,) the weights of the
     stiffness and mass powers in K̂; ``c_mass`` the weight of M_q in K̂ (for the platform's
-    mass). Returns (0, 0) or (the step, 1 + the pivot) where K̂ was not positive definite.
+    mass). The shear terms of a Timoshenko link (``sh_*``, none for Euler-Bernoulli: shape
+    (0, ...)) add their products with the scale vectors t_j = t √a_j (:func:`_term_scale`).
+    Returns (0, 0) or (the step, 1 + the pivot) where K̂ was not positive definite.
     """
     n = U.shape[1]
     zero = np.zeros(n)
+    zero66 = np.zeros((6, 6))
+    tj = np.empty(t.shape[1:])
+    sj = np.empty(t.shape[1:])
     n_l, P = length_powers.shape[1], length_powers.shape[2]
     weights = np.empty((n_l, P))
     xm = np.empty(n)
@@ -65,6 +71,11 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
         rhs = loads[k] + link_products(t[k], s[k], order, M_band, K_band, free, tip,
                                        transfer[k], platform_mass[k], xm, xd, zero, ray_a,
                                        ray_b)
+        for j in range(sh_M_band.shape[0]):
+            _term_scale(t[k], sh_root_m[k], j, sh_plane, tj)
+            _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+            rhs += link_products(tj, sj, order, sh_M_band[j], sh_K_band[j], free, tip,
+                                 transfer[k], zero66, xm, xd, zero, ray_a, ray_b)
         x, status = arrow_factor_solve(head, coupling, band, rhs)
         if status:
             return k, status
@@ -101,6 +112,16 @@ def static_states(loads, length_powers, weights_of_powers, stack, n_f, w, transf
             return U, 1 + k
         U[k] = x
     return U, 0
+
+
+@njit(cache=True)
+def _term_scale(scale, root, j, plane, out):
+    """out (n_l, N) = the scale vectors (n_l, N) of an instant times the root weight (n_l, J,
+    3) of shear term j in each link DOF's bending plane."""
+    n_l, N = scale.shape
+    for m in range(n_l):
+        for i in range(N):
+            out[m, i] = scale[m, i] * root[m, j, plane[i]]
 
 
 @njit(cache=True)
@@ -200,7 +221,8 @@ def _dot(x, y):
 
 @njit(cache=True)
 def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfer,
-                 platform_mass, ray_a, ray_b, axial, length, Gr, gexp, pos):
+                 platform_mass, ray_a, ray_b, axial, length, Gr, gexp, pos, sh_M_band,
+                 sh_K_band, sh_root_m, sh_root_s, sh_plane):
     """The per-instant terms of the energy balance in one pass over the history.
 
     Returns ``terms`` (n_t, 6): kinetic ½ u̇ᵀMu̇, strain ½ uᵀKu, the dissipated work of the step
@@ -210,8 +232,13 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
     |M ü + C u̇ + K u − Q| / max(|M ü|, |C u̇|, |K u|, |Q|) of the equations of motion.
 
     K is K_e + K_G when ``axial`` (n_t, n_l, n_e) holds element forces (shape (0, 0, 0): no
-    geometric stiffness); the damping C = a M + b K_e is of the elastic stiffness.
+    geometric stiffness); the damping C = a M + b K_e is of the elastic stiffness. The shear
+    terms of a Timoshenko link (``sh_*``) add to M and K as in :func:`newmark_steps`.
     """
+    n_terms = sh_M_band.shape[0]
+    tj = np.empty(t.shape[1:])
+    sj = np.empty(t.shape[1:])
+    extra = np.empty(U.shape[1])
     geometric = axial.shape[0] > 0
     sink = np.empty(U.shape[1])
     n_t, n = U.shape
@@ -234,10 +261,23 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
         _product(t[k], order, M_band, free, tip, T, A[k], z, y, MA)
         _platform(M0, A[k], MA)
         _product(s[k], order, K_band, free, tip, T, U[k], z, y, KU)
+        for j in range(n_terms):
+            _term_scale(t[k], sh_root_m[k], j, sh_plane, tj)
+            _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+            _product(tj, order, sh_M_band[j], free, tip, T, V[k], z, y, extra)
+            MV += extra
+            _product(tj, order, sh_M_band[j], free, tip, T, A[k], z, y, extra)
+            MA += extra
+            _product(sj, order, sh_K_band[j], free, tip, T, U[k], z, y, extra)
+            KU += extra
         if geometric:
             _geometric(axial[k], length[k], Gr, gexp, pos, free, tip, T, U[k], z, y, KU)
         if ray_b != 0.0:
             _product(s[k], order, K_band, free, tip, T, V[k], z, y, KV)
+            for j in range(n_terms):
+                _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+                _product(sj, order, sh_K_band[j], free, tip, T, V[k], z, y, extra)
+                KV += extra
         else:
             KV[:] = 0.0
         for i in range(n):
@@ -261,6 +301,12 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
             if geometric:
                 terms[k, 3] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free, tip,
                                                 T, U[k - 1], z, y, sink)
+            for j in range(n_terms):
+                _term_scale(t[k], sh_root_m[k], j, sh_plane, tj)
+                _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+                terms[k, 3] += 0.5 * (
+                    _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k - 1], z)
+                    + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k - 1], z))
         if k + 1 < n_t:
             terms[k + 1, 4] = 0.5 * (_quadratic(t[k], order, M_band, free, tip, T, V[k + 1], z)
                                      + _platform_quadratic(M0, V[k + 1])
@@ -268,6 +314,12 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
             if geometric:
                 terms[k + 1, 4] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free,
                                                     tip, T, U[k + 1], z, y, sink)
+            for j in range(n_terms):
+                _term_scale(t[k], sh_root_m[k], j, sh_plane, tj)
+                _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+                terms[k + 1, 4] += 0.5 * (
+                    _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k + 1], z)
+                    + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k + 1], z))
         r2 = 0.0
         norms[:] = 0.0
         for i in range(n):
@@ -332,7 +384,9 @@ def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0,
         step, status = newmark_steps(
             first, last, U, V, A, loads, arr.length_powers, weights_of_powers, arr.stack,
             arr.n_f, arr.w, arr.transfer, arr.platform_mass, arr.t, arr.s, arr.order,
-            arr.M_band, arr.K_band, arr.free, arr.tip, c, c_mass, ray_a, ray_b)
+            arr.M_band, arr.K_band, arr.free, arr.tip, c, c_mass, ray_a, ray_b,
+            arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass, arr.shear_root_stiffness,
+            arr.shear_plane)
         if status:
             raise SingularConfigurationError(
                 f"the system matrix is not positive definite at step {step} (pivot "
@@ -352,7 +406,9 @@ def energy_balance_trajectory(asm: SystemAssembler, history: NewmarkResult, load
     terms = energy_terms(U, V, A, np.ascontiguousarray(loads, dtype=float), arr.t, arr.s,
                          arr.order, arr.M_band, arr.K_band, arr.free, arr.tip, arr.transfer,
                          arr.platform_mass, ray_a, ray_b, arr.axial_force, arr.element_length,
-                         arr.Gr, arr.geometric_exponent, arr.element_position)
+                         arr.Gr, arr.geometric_exponent, arr.element_position,
+                         arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass,
+                         arr.shear_root_stiffness, arr.shear_plane)
     kinetic, strain = terms[:, 0], terms[:, 1]
     dU = np.diff(U, axis=0)
     external = np.concatenate([[0.0], np.cumsum(np.einsum("ti,ti->t", dU,

@@ -4,7 +4,9 @@
 :data:`MODEL_OPTIONS` switched on alone, and reduces each run to the three headline results:
 the lowest first natural frequency along the path, the peak platform displacement error
 (magnitude of the translation Δp) and the peak von Mises stress of all links, each with its
-change against the default, and the wall-clock time of the run.
+change against the default, and the wall-clock time of the run. An option that needs another
+element (shear deformation: ``hermite3``) is measured against the default model with that
+element, a row of its own.
 """
 
 from __future__ import annotations
@@ -19,7 +21,13 @@ from ..model.config import build_case
 from .case import simulate
 
 #: The model options of the table: case key under ``model`` → value that switches it on.
-MODEL_OPTIONS: dict[str, object] = {"geometric_stiffness": True}
+MODEL_OPTIONS: dict[str, object] = {"geometric_stiffness": True, "shear_deformation": True}
+
+#: Options that need other case keys (an element that has the option): those overrides, and
+#: the name of the row of the default model with them, against which the option is measured.
+REQUIRES: dict[str, tuple[str, dict]] = {
+    "shear_deformation": ("default_hermite3", {"discretization": {"element": "hermite3"}}),
+}
 
 
 def _headline(result) -> dict[str, float]:
@@ -45,25 +53,37 @@ def model_variants(settings: dict, options: dict[str, object] | None = None) -> 
     Returns
     -------
     pandas.DataFrame
-        One row per variant (``variant`` = "default" or the option's name): ``f1_min_hz`` (Hz),
-        ``peak_displacement_m`` (m), ``peak_stress_pa`` (Pa), their relative changes against
-        the default (``*_change``, dimensionless) and ``seconds`` (wall-clock time of the run,
-        the solver's compiled code already loaded).
+        One row per variant (``variant`` = "default", the option's name, or the default model
+        with the keys an option needs, :data:`REQUIRES`): ``reference`` the row its changes
+        are measured against, ``f1_min_hz`` (Hz), ``peak_displacement_m`` (m),
+        ``peak_stress_pa`` (Pa), their relative changes against the reference (``*_change``,
+        dimensionless) and ``seconds`` (wall-clock time of the run, the solver's compiled code
+        already loaded).
     """
     options = MODEL_OPTIONS if options is None else options
     base = copy.deepcopy(settings)
     base.pop("model", None)
     simulate(build_case(base))              # loads the compiled kernels: not in the timings
+    runs = [("default", None, {}, "default")]
+    for name, value in options.items():
+        reference, overrides = REQUIRES.get(name, ("default", {}))
+        if reference not in [r[0] for r in runs]:
+            runs.append((reference, None, overrides, "default"))
+        runs.append((name, value, overrides, reference))
     rows = []
-    for name, value in [("default", None), *options.items()]:
+    for name, value, overrides, reference in runs:
         variant = copy.deepcopy(base)
+        for section, keys in overrides.items():
+            variant[section] = {**variant.get(section, {}), **keys}
         if value is not None:
             variant["model"] = {name: value}
         start = time.perf_counter()
         result = simulate(build_case(variant))
-        rows.append({"variant": name, **_headline(result),
+        rows.append({"variant": name, "reference": reference, **_headline(result),
                      "seconds": time.perf_counter() - start})
     table = pd.DataFrame(rows)
+    first = table.set_index("variant")
     for column in ("f1_min_hz", "peak_displacement_m", "peak_stress_pa"):
-        table[column.rsplit("_", 1)[0] + "_change"] = table[column] / table[column].iloc[0] - 1
+        of_reference = first.loc[table["reference"], column].to_numpy()
+        table[column.rsplit("_", 1)[0] + "_change"] = table[column] / of_reference - 1
     return table

@@ -9,6 +9,12 @@ element, quadrature and assembly. OpenSees' ``PDelta`` adds the chord-rotation (
 stiffness P/L on the transverse displacements of each element, not the consistent P-δ matrix
 of :mod:`elastokin.fe.geometric`, so the two agree in the limit of fine OpenSees meshes; the
 difference decreases as 1/n² (measured by :func:`column_frequencies` at two meshes).
+
+Shear-deformable links: the robot of
+:class:`~elastokin.validation.opensees_model.OpenSeesRobot` with every ``elasticBeamColumn``
+replaced by OpenSees' ``ElasticTimoshenkoBeam`` (shear areas A_vy = A_vz = κA, ``-cMass``: its
+consistent mass with the shear terms and the rotary inertia ρI of bending and ρJ of torsion),
+:func:`timoshenko_robot_frequencies`.
 """
 
 from __future__ import annotations
@@ -17,7 +23,8 @@ import numpy as np
 
 from .opensees_model import import_opensees
 
-__all__ = ["column_frequencies", "prestressed_robot_frequencies"]
+__all__ = ["column_frequencies", "prestressed_robot_frequencies",
+           "timoshenko_robot_frequencies"]
 
 
 def column_frequencies(E: float, G: float, rho: float, radius: float, length: float,
@@ -129,3 +136,47 @@ def prestressed_robot_frequencies(structure, n_elements: int, n_modes: int) -> n
     n = Kr.shape[0]
     mu = scipy.linalg.eigh(Mr, Kr, eigvals_only=True, subset_by_index=[n - n_modes, n - 1])
     return np.sort(1.0 / np.sqrt(mu)) / (2 * np.pi)
+
+
+class _Timoshenko:
+    """``ops`` with every ``elasticBeamColumn`` (A, E, G, J, Iy, Iz, transformation, options)
+    made an ``ElasticTimoshenkoBeam`` (E, G, A, J, Iy, Iz, κA, κA, transformation, options)."""
+
+    def __init__(self, ops, kappa: float):
+        self._ops, self._kappa = ops, kappa
+
+    def element(self, kind, tag, i, j, *args):
+        if kind != "elasticBeamColumn":
+            return self._ops.element(kind, tag, i, j, *args)
+        A, E, G, J, Iy, Iz, transformation, *options = args
+        shear_area = self._kappa * A
+        return self._ops.element("ElasticTimoshenkoBeam", tag, i, j, E, G, A, J, Iy, Iz,
+                                 shear_area, shear_area, transformation, *options)
+
+    def __getattr__(self, name):
+        return getattr(self._ops, name)
+
+
+def timoshenko_robot_frequencies(structure, n_elements: int, n_modes: int,
+                                 kappa: float) -> np.ndarray:
+    """Lowest natural frequencies, Hz, of the robot at a fixed pose with Timoshenko links.
+
+    Parameters
+    ----------
+    structure : elastokin.validation.opensees_model.PoseStructure
+        The instantaneous structure at the pose.
+    n_elements : int
+        ``ElasticTimoshenkoBeam`` elements per link.
+    n_modes : int
+    kappa : float
+        Shear coefficient κ (dimensionless): shear areas κA.
+
+    Returns
+    -------
+    ndarray, shape (n_modes,)
+    """
+    from .opensees_model import OpenSeesRobot
+
+    robot = OpenSeesRobot(structure, n_elements)
+    robot.ops = _Timoshenko(robot.ops, kappa)
+    return robot.frequencies(n_modes)

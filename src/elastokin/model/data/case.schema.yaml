@@ -175,3 +175,11 @@ properties:
       geometric_stiffness:
         type: boolean
         description: stiffen each link by its axial force of the nominal loads (default false)
+      shear_deformation:
+        type: boolean
+        description: Timoshenko links, shear strain and rotary inertia (hermite3; default false)
+      shear_coefficient:
+        description: shear coefficient of the section, dimensionless, or cowper (default)
+        oneOf:
+          - {const: cowper}
+          - {type: number, exclusiveMinimum: 0, maximum: 2}

@@ -14,6 +14,9 @@ DESCRIPTIONS = {
     "default": "the paper's model (no option)",
     "geometric_stiffness": "geometric stiffness of the links from their axial force of the "
                            "nominal loads (docs/model.md §7.3)",
+    "default_hermite3": "the paper's model with the 12-DOF hermite3 element",
+    "shear_deformation": "Timoshenko links: shear strain and rotary inertia of bending, "
+                         "hermite3 (docs/model.md §4.6); change against default_hermite3",
 }
 
 
