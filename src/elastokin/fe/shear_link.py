@@ -83,8 +83,8 @@ def shear_terms(kappa: float, n_elements: int, xi: np.ndarray, spe: int) -> Shea
 class ShearTables:
     """The solver's data of the weighted terms (:class:`ShearTerms`): ``M_band``, ``K_band``
     (J, N, w + 1) the terms in the kernel order, band storage; ``stack`` (R, n_cols) the power
-    rows of each term and plane, flattened like
-    :attr:`elastokin.fe.assembly.SolverTables.stack`, and of each row its ``term``, ``plane``
+    rows of each term and plane, flattened like the ``stack`` of
+    :class:`elastokin.fe.assembly.SolverTables`, and of each row its ``term``, ``plane``
     (1: v, 2: w), ``power`` of L_e and ``is_mass``: its weight at an instant is L_e^power ×
     the term's mass or stiffness weight in that plane."""
 
