@@ -31,6 +31,8 @@ def model_variants_context(table) -> list[dict] | None:
         rows.append({
             "variant": r["variant"],
             "description": DESCRIPTIONS.get(r["variant"], ""),
+            "reference": (r.get("reference") if isinstance(r.get("reference"), str)
+                          and r.get("reference") else "—"),
             "f1": f"{r['f1_min_hz']:.6g} Hz",
             "f1_change": f"{r['f1_min_change']:+.2e}",
             "displacement": format_quantity(r["peak_displacement_m"], "m"),
