@@ -30,6 +30,12 @@ from .study.readings import AS_CONFIGURED
 from .study.spec import BASE, build_study, load_study, study_meta
 from .study.sweeps import combine_sweep
 
+ONE_THREAD_EACH = {"backend": "loky", "inner_max_num_threads": 1}
+"""joblib options of the process pools: one BLAS / OpenMP thread per worker process. The
+small dense eigenproblems and banded solves of a case gain nothing from more, and a workflow
+job's environment (OMP_NUM_THREADS = the job's threads) would otherwise give every worker
+that many, oversubscribing the cores (measured: an optimisation three times slower)."""
+
 
 def case_key(settings: dict, indicators_only: bool, solver_source: str) -> str:
     """What a case's dataset is a function of: its settings, what it stores and the solver's
@@ -161,7 +167,8 @@ def run_optimisation(spec, base_settings: dict, n_jobs: int = 1, log=None):
         settings = [design_settings(spec, base_settings, d, f"design-{k}")
                     for k, d in enumerate(designs)]
         parts = [settings[k::n_jobs] for k in range(n_jobs) if settings[k::n_jobs]]
-        results = Parallel(n_jobs=len(parts))(delayed(design_outputs)(p) for p in parts)
+        results = Parallel(n_jobs=len(parts), **ONE_THREAD_EACH)(
+            delayed(design_outputs)(p) for p in parts)
         out = np.empty((len(settings), results[0].shape[1]))
         for k, values in enumerate(results):
             out[k::n_jobs] = values
@@ -247,7 +254,7 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
     chunks = [cases for cases in todo.values() if cases]
     logger.info("study: %d cases to compute in %d chunks (%d already there)",
                 sum(map(len, chunks)), len(chunks), len(paths) - sum(map(len, chunks)))
-    done = Parallel(n_jobs=n_jobs, return_as="generator")(
+    done = Parallel(n_jobs=n_jobs, return_as="generator", **ONE_THREAD_EACH)(
         delayed(run_chunk)([study.case_settings(n) for n in cases], [paths[n] for n in cases],
                            [study.stores_indicators_only(n) for n in cases])
         for cases in chunks)

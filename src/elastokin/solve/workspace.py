@@ -187,7 +187,9 @@ def workspace_map_parallel(case: Case, x, y, orientation=None, n_modes: int = 3,
     if n_jobs <= 1 or len(x) < 2:
         return workspace_map(case, x, y, orientation, n_modes)
     parts = [part for part in np.array_split(x, min(n_jobs * 4, len(x))) if part.size]
-    maps = Parallel(n_jobs=n_jobs)(delayed(workspace_map)(case, part, y, orientation, n_modes)
+    # one BLAS thread a worker: see elastokin.pipeline.ONE_THREAD_EACH
+    maps = Parallel(n_jobs=n_jobs, backend="loky", inner_max_num_threads=1)(
+        delayed(workspace_map)(case, part, y, orientation, n_modes)
                                    for part in parts)
     return xr.concat(maps, dim="x", data_vars="minimal", coords="minimal",
                      compat="override", combine_attrs="override")
