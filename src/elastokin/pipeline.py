@@ -21,6 +21,7 @@ from joblib import Parallel, delayed
 
 from .io.log import logger, phase
 from .io.netcdf import write_dataset
+from .io.pools import one_thread_per_worker
 from .io.tables import write_table
 from .model.config import build_case
 from .solve.run import run, summary
@@ -31,10 +32,8 @@ from .study.spec import BASE, build_study, load_study, study_meta
 from .study.sweeps import combine_sweep
 
 ONE_THREAD_EACH = {"backend": "loky", "inner_max_num_threads": 1}
-"""joblib options of the process pools: one BLAS / OpenMP thread per worker process. The
-small dense eigenproblems and banded solves of a case gain nothing from more, and a workflow
-job's environment (OMP_NUM_THREADS = the job's threads) would otherwise give every worker
-that many, oversubscribing the cores (measured: an optimisation three times slower)."""
+"""joblib options of the process pools; the environment of their workers is set by
+:func:`elastokin.io.pools.one_thread_per_worker`."""
 
 
 def case_key(settings: dict, indicators_only: bool, solver_source: str) -> str:
@@ -167,8 +166,9 @@ def run_optimisation(spec, base_settings: dict, n_jobs: int = 1, log=None):
         settings = [design_settings(spec, base_settings, d, f"design-{k}")
                     for k, d in enumerate(designs)]
         parts = [settings[k::n_jobs] for k in range(n_jobs) if settings[k::n_jobs]]
-        results = Parallel(n_jobs=len(parts), **ONE_THREAD_EACH)(
-            delayed(design_outputs)(p) for p in parts)
+        with one_thread_per_worker():
+            results = Parallel(n_jobs=len(parts), **ONE_THREAD_EACH)(
+                delayed(design_outputs)(p) for p in parts)
         out = np.empty((len(settings), results[0].shape[1]))
         for k, values in enumerate(results):
             out[k::n_jobs] = values
@@ -258,7 +258,7 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
         delayed(run_chunk)([study.case_settings(n) for n in cases], [paths[n] for n in cases],
                            [study.stores_indicators_only(n) for n in cases])
         for cases in chunks)
-    with phase("study: cases"):
+    with phase("study: cases"), one_thread_per_worker():
         for k, written in enumerate(done):
             logger.info("study: chunk %d of %d done (%d cases)", k + 1, len(chunks),
                         len(written))
