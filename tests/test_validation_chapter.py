@@ -113,11 +113,13 @@ def test_balances_leave_out_the_quasi_static_start():
 
 def _every_variable_is_labelled(ds):
     """A long name everywhere; units on every number (udunits), or, for the values of checks in
-    different units, the label variable that holds them; a label has none."""
+    different units, the label variable that holds them, or, for a vector of mixed components,
+    their units by component (no one udunits string fits); a label has none."""
     for name, var in ds.variables.items():
         assert "long_name" in var.attrs, name
         if name in ds.data_vars and var.dtype.kind not in "OUS":
-            assert "units" in var.attrs or "check_units" in var.attrs.get("comment", ""), name
+            assert ("units" in var.attrs or "units_by_component" in var.attrs
+                    or "check_units" in var.attrs.get("comment", "")), name
 
 
 @pytest.fixture(scope="module")

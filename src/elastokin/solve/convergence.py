@@ -179,8 +179,10 @@ def time_step_study(settings: dict, time_steps=(2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-
     for name, values in histories.items():
         values = np.asarray(values)
         diff = np.abs(np.diff(values, axis=0)).reshape(len(steps) - 1, -1).max(axis=1)
+        # the errors' changes mix translation and rotation components: no one udunits unit
+        key = "units" if "|" not in units[name] else "units_by_component"
         ds[f"{name}_change"] = (("time_step",), np.concatenate([diff, [np.nan]]), {
-            "units": units[name],
+            key: units[name],
             "long_name": f"max change of the {name.replace('_', ' ')} history on halving the step"})
         ds[f"{name}_order"] = ((), observed_order(steps, values, floor=1e-13 * np.abs(values).max()),
                                {"units": "1", "long_name": f"observed order of the {name} history"})

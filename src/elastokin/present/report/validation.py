@@ -130,7 +130,7 @@ def convergence_tables(mesh, time_step) -> dict:
                        + [_sci(time_step[f"{n}_change"].values[j]) for n in names])
     ts_head = ["time step (ms)"] + [
         f"change of the {n.replace('_', ' ')} "
-        f"({time_step[f'{n}_change'].attrs['units'].replace('^2', '²')})" for n in names]
+        f"({_units(time_step[f'{n}_change']).replace('^2', '²')})" for n in names]
     fitted = {e: int(mesh["first_frequency_fitted_pairs"].sel(element=e)) for e in elements}
     counts = [int(n) for n in mesh["elements_per_link"].values]
     return {
@@ -187,3 +187,9 @@ def validation_context(validation: dict | None) -> dict | None:
     parts = [out["opensees"]["counts"], out["convergence"]["counts"], out["balances"]["counts"]]
     out["counts"] = {k: sum(p[k] for p in parts) for k in ("passed", "failed", "checked")}
     return out
+
+
+def _units(da) -> str:
+    """A variable's units, or the units of its components where they differ (no one udunits
+    string: translation | rotation)."""
+    return da.attrs.get("units") or da.attrs.get("units_by_component", "")
