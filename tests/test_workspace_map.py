@@ -88,3 +88,40 @@ def test_every_variable_of_the_map_has_units_and_a_long_name(small_map):
             assert "units" not in da.attrs and "units" in da.attrs["comment"], name
         elif da.dtype.kind == "f":
             assert "units" in da.attrs, name
+
+
+def test_a_map_at_another_orientation_is_the_single_pose_analysis_there(reference):
+    """The map's orientation option (workspace_map.orientation): the platform tilted by 0.1 rad
+    about X; a pose of that map equals the constant-pose case at that pose and orientation,
+    and the tilt changes the structure (another first frequency than the untilted map's)."""
+    orientation = (0.1, 0.0, np.pi / 2)
+    x, y = np.array([0.92]), np.array([-0.15])
+    tilted = workspace_map(reference, x, y, orientation, n_modes=2)
+    level = workspace_map(reference, x, y, n_modes=2)
+    np.testing.assert_allclose(tilted.attrs["orientation_rad"], orientation)
+    assert tilted.mask.item() == 0
+    position = (0.92, -0.15, float(tilted.z.item()))
+    d = reference.discretization
+    single = case_with_pose(position, orientation, reference.mechanism.section.radius,
+                            d.element, d.elements_per_link, config=REFERENCE)
+    poses = solver.nominal_motion(single, np.array([0.0]))
+    assembler = solver.build_assembler(single, poses, solver.limb_kinematics(single, poses)[0])
+    f = solver.frequencies_at(assembler, [0], 2, np.array([0.0]))[0]
+    np.testing.assert_allclose(tilted.natural_frequency.values.ravel(), f, rtol=1e-10)
+    assert abs(tilted.natural_frequency.values.ravel()[0]
+               / level.natural_frequency.values.ravel()[0] - 1) > 1e-4
+
+
+def test_the_study_passes_the_orientation_to_the_map():
+    from pathlib import Path
+
+    from elastokin.model.settings import read_settings
+    from elastokin.study.spec import build_study
+
+    root = Path(__file__).parents[1]
+    config = read_settings(root / "config" / "tiny.yaml")
+    config["workspace_map"] = {"x": {"range": [0.9, 0.94], "n": 2},
+                               "y": {"range": [-0.17, -0.13], "n": 2},
+                               "orientation": [0.1, 0.0, 1.5707963267948966]}
+    study = build_study(config, root / "config")
+    assert study.workspace["orientation"] == [0.1, 0.0, 1.5707963267948966]

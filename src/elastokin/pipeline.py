@@ -296,6 +296,7 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
         logger.info("study: workspace map")
         grid = study.workspace
         ds = workspace_map_parallel(build_case(study.base_settings), grid["x"], grid["y"],
+                                    orientation=grid.get("orientation"),
                                     n_modes=grid["n_modes"], n_jobs=n_jobs)
         out["workspace"] = write_dataset(ds, results / "workspace" / "map.nc")
     if figures or report:

@@ -13,7 +13,8 @@ with logged(smk.log[0]):
     start = time.perf_counter()
     grid = smk.params.grid
     ds = workspace_map_parallel(build_case(smk.params.settings), grid["x"], grid["y"],
-                                n_modes=grid["n_modes"], n_jobs=smk.threads)
+                                orientation=grid.get("orientation"), n_modes=grid["n_modes"],
+                                n_jobs=smk.threads)
     write_dataset(ds, smk.output[0])
     n = ds.sizes["x"] * ds.sizes["y"]
     print(f"{n} poses, {int((ds.mask == 0).sum())} analysed, "

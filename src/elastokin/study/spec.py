@@ -300,7 +300,9 @@ def _workspace_settings(spec) -> dict | None:
     without a map (the study schema has checked the keys and types)."""
     if not spec:
         return None
-    out = {"n_modes": int(spec.get("n_modes", 3))}
+    out = {"n_modes": int(spec.get("n_modes", 3)),
+           "orientation": [float(a) for a in spec["orientation"]] if "orientation" in spec
+           else None}
     for axis in ("x", "y"):
         low, high = spec[axis]["range"]
         if not low < high:

@@ -230,6 +230,12 @@ properties:
       x: {$ref: "#/$defs/grid_axis"}
       y: {$ref: "#/$defs/grid_axis"}
       n_modes: {type: integer, minimum: 1, default: 3}
+      orientation:
+        type: array
+        description: the platform's angles (alpha, beta, gamma), rad, R = Rz Ry Rx; default the base case's
+        minItems: 3
+        maxItems: 3
+        items: {type: number}
   study:
     type: string
     description: >
