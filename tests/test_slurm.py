@@ -302,8 +302,9 @@ def test_cluster_and_local_runs_give_the_same_datasets_and_tables(runs):
             continue  # figures and report: images and the time of the run, not compared
         if rel.suffix == ".nc":
             x, y = read_dataset(a / rel), read_dataset(b / rel)
-            x.attrs.pop("created", None)
-            y.attrs.pop("created", None)
+            for ds in (x, y):      # when each run made the file, not what it holds
+                ds.attrs.pop("created", None)
+                ds.attrs.pop("history", None)
             try:
                 xr.testing.assert_identical(x, y)
             except AssertionError as exc:
