@@ -20,6 +20,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import pandas as pd
 import pytest
 import xarray as xr
 import yaml
@@ -309,6 +310,10 @@ def test_cluster_and_local_runs_give_the_same_datasets_and_tables(runs):
                 xr.testing.assert_identical(x, y)
             except AssertionError as exc:
                 raise AssertionError(f"{rel}: {exc}") from None
+        elif rel.suffix == ".csv" and "seconds" in pd.read_csv(a / rel).columns:
+            # a table that states how long its runs took: equal but for those times
+            pd.testing.assert_frame_equal(pd.read_csv(a / rel).drop(columns="seconds"),
+                                          pd.read_csv(b / rel).drop(columns="seconds"))
         elif rel.suffix in (".csv", ".json"):
             assert (a / rel).read_bytes() == (b / rel).read_bytes(), rel
         else:
@@ -316,4 +321,4 @@ def test_cluster_and_local_runs_give_the_same_datasets_and_tables(runs):
         compared += 1
     kinds = {rel.parts[0] for rel in files if rel.suffix in (".nc", ".csv", ".json")}
     assert kinds == {"cases", "sweeps", "tables", "validation", "sensitivity",
-                     "workspace"} and compared >= 15
+                     "workspace", "modes"} and compared >= 15
