@@ -146,7 +146,8 @@ def buckling_ratio(case: Case, axial_strain: np.ndarray, exposed_length: np.ndar
 
     The exposed link is clamped at the cylinder exit and pinned at the spherical joint:
     P_cr = π² E I / (0.6992 L)² = 20.19 E I / L² (Timoshenko & Gere, *Theory of Elastic
-    Stability*, §2.5). The model has no geometric stiffness, so near 1 its results are void.
+    Stability*, §2.5). Without geometric stiffness (``model.geometric_stiffness``) the model
+    cannot see buckling, so near 1 its results are void.
     """
     mat, sec = case.mechanism.link_material, case.mechanism.section
     compression = np.maximum(0.0, -(mat.youngs_modulus * sec.area * axial_strain).min(axis=-1))
@@ -165,9 +166,11 @@ def validity_warnings(case: Case, displacement, exposed_length, ratio, time) -> 
                      f"({shortest:.3g} m); linear KED results are not physical")
     k, m = np.unravel_index(np.argmax(ratio), ratio.shape)
     if ratio[k, m] > 0.5:
+        model = ("geometric stiffness of the nominal loads only" if
+                 case.model.geometric_stiffness else "no geometric stiffness in the model")
         notes.append(f"limb {case.mechanism.limbs[m].name} at t = {time[k]:.4g} s: axial "
                      f"compression is {ratio[k, m]:.2g} times its Euler buckling load "
-                     "(no geometric stiffness in the model)")
+                     f"({model})")
     return notes
 
 
