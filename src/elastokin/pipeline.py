@@ -21,7 +21,7 @@ from joblib import Parallel, delayed
 
 from .io.log import logger, phase
 from .io.netcdf import write_dataset
-from .io.pools import one_thread_per_worker
+from .io.pools import POOL_OPTIONS, one_thread_per_worker
 from .io.tables import write_table
 from .model.config import build_case
 from .solve.run import run, summary
@@ -30,10 +30,6 @@ from .study.indicators import case_indicators, indicator_table
 from .study.readings import AS_CONFIGURED
 from .study.spec import BASE, build_study, load_study, study_meta
 from .study.sweeps import combine_sweep
-
-ONE_THREAD_EACH = {"backend": "loky", "inner_max_num_threads": 1}
-"""joblib options of the process pools; the environment of their workers is set by
-:func:`elastokin.io.pools.one_thread_per_worker`."""
 
 
 def case_key(settings: dict, indicators_only: bool, solver_source: str) -> str:
@@ -123,10 +119,9 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
     return written
 
 
-def sensitivity_outputs(datasets, spec) -> np.ndarray:
-    """The outputs (n_cases, n_outputs) of a sensitivity sample's case datasets (paths or
-    datasets, in the sample's order), from their indicators
-    (:func:`elastokin.study.sensitivity.outputs_of`)."""
+def indicator_outputs(datasets, outputs) -> np.ndarray:
+    """The outputs (n_cases, len(outputs)) of case datasets (paths or datasets, in order) from
+    their indicators, by name (:data:`elastokin.study.sensitivity.OUTPUTS`)."""
     import xarray as xr
 
     from .io.netcdf import read_dataset
@@ -135,9 +130,15 @@ def sensitivity_outputs(datasets, spec) -> np.ndarray:
     tables = []
     for k, item in enumerate(datasets):
         ds = read_dataset(item) if not isinstance(item, xr.Dataset) else item
-        tables.append(indicator_table(ds, "sensitivity").assign(case=str(k)))
+        tables.append(indicator_table(ds, "outputs").assign(case=str(k)))
     return outputs_of(pd.concat(tables, ignore_index=True), [str(k) for k in range(len(tables))],
-                      spec.outputs)
+                      outputs)
+
+
+def sensitivity_outputs(datasets, spec) -> np.ndarray:
+    """The outputs (n_cases, n_outputs) of a sensitivity sample's case datasets (paths or
+    datasets, in the sample's order), from their indicators (:func:`indicator_outputs`)."""
+    return indicator_outputs(datasets, spec.outputs)
 
 
 def design_outputs(settings: list[dict]) -> np.ndarray:
@@ -145,16 +146,13 @@ def design_outputs(settings: list[dict]) -> np.ndarray:
     in this process and reduced to its indicators
     (:data:`elastokin.study.optimisation.EVALUATED`)."""
     from .study.optimisation import EVALUATED
-    from .study.sensitivity import outputs_of
 
-    tables = []
-    for k, case_settings in enumerate(settings):
+    datasets = []
+    for case_settings in settings:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")   # said by the study's checks, not per design
-            ds = case_indicators(run(build_case(case_settings)))
-        tables.append(indicator_table(ds, "optimisation").assign(case=str(k)))
-    return outputs_of(pd.concat(tables, ignore_index=True), [str(k) for k in range(len(tables))],
-                      EVALUATED)
+            datasets.append(case_indicators(run(build_case(case_settings))))
+    return indicator_outputs(datasets, EVALUATED)
 
 
 def run_optimisation(spec, base_settings: dict, n_jobs: int = 1, log=None):
@@ -167,7 +165,7 @@ def run_optimisation(spec, base_settings: dict, n_jobs: int = 1, log=None):
                     for k, d in enumerate(designs)]
         parts = [settings[k::n_jobs] for k in range(n_jobs) if settings[k::n_jobs]]
         with one_thread_per_worker():
-            results = Parallel(n_jobs=len(parts), **ONE_THREAD_EACH)(
+            results = Parallel(n_jobs=len(parts), **POOL_OPTIONS)(
                 delayed(design_outputs)(p) for p in parts)
         out = np.empty((len(settings), results[0].shape[1]))
         for k, values in enumerate(results):
@@ -254,7 +252,7 @@ def run_study(config: str | Path | dict, results: str | Path = "results", n_jobs
     chunks = [cases for cases in todo.values() if cases]
     logger.info("study: %d cases to compute in %d chunks (%d already there)",
                 sum(map(len, chunks)), len(chunks), len(paths) - sum(map(len, chunks)))
-    done = Parallel(n_jobs=n_jobs, return_as="generator", **ONE_THREAD_EACH)(
+    done = Parallel(n_jobs=n_jobs, return_as="generator", **POOL_OPTIONS)(
         delayed(run_chunk)([study.case_settings(n) for n in cases], [paths[n] for n in cases],
                            [study.stores_indicators_only(n) for n in cases])
         for cases in chunks)

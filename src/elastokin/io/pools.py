@@ -18,6 +18,10 @@ THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"
                     "NUMBA_NUM_THREADS")
 """The variables the thread pools of the numerical libraries read when a process starts."""
 
+POOL_OPTIONS = {"backend": "loky", "inner_max_num_threads": 1}
+"""joblib options of the package's process pools (with :func:`one_thread_per_worker`, which
+sets what ``inner_max_num_threads`` leaves where the environment has a value)."""
+
 
 @contextlib.contextmanager
 def one_thread_per_worker():

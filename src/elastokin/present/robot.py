@@ -77,8 +77,13 @@ def display_amplitude(ds, k: int = 0) -> float:
     """The amplitude (m) at which the modes of ``ds`` are drawn: :data:`AMPLITUDE_FRACTION`
     of the robot's largest extent at time index ``k``, rounded to the nearest 1, 2 or 5 × 10ⁿ
     (on a log scale), so that the printed scale is a round number."""
-    points = outline(ds, k).points()
-    raw = AMPLITUDE_FRACTION * float(np.ptp(points, axis=0).max())
+    return robot_amplitude(outline(ds, k))
+
+
+def robot_amplitude(robot: RobotOutline) -> float:
+    """:data:`AMPLITUDE_FRACTION` of ``robot``'s largest extent, m, rounded to the nearest
+    1, 2 or 5 × 10ⁿ (on a log scale)."""
+    raw = AMPLITUDE_FRACTION * float(np.ptp(robot.points(), axis=0).max())
     exponent = math.floor(math.log10(raw))
     candidates = [m * 10.0**e for e in (exponent, exponent + 1) for m in (1, 2, 5)]
     return min(candidates, key=lambda a: abs(math.log(a / raw)))
@@ -253,16 +258,11 @@ def deformed_figure(ds, instants=(0, -1), amplitude: float | None = None):
     """The case's robot deformed at its kept instants ``instants`` (indices of
     ``centre_line_time``) over the undeformed robot, the displacements magnified so that the
     largest over these instants is drawn at ``amplitude`` (m; default a round tenth of the
-    robot's size, :func:`display_amplitude`); the factor is printed on each panel."""
+    robot's size, :func:`robot_amplitude`); the factor is printed on each panel."""
     import matplotlib.pyplot as plt
 
     still = [deformed_outline(ds, k, 0.0) for k in instants]
-    size = float(np.ptp(still[0].points(), axis=0).max())
-    if amplitude is None:
-        raw = AMPLITUDE_FRACTION * size
-        exponent = math.floor(math.log10(raw))
-        amplitude = min((m * 10.0**e for e in (exponent, exponent + 1) for m in (1, 2, 5)),
-                        key=lambda a: abs(math.log(a / raw)))
+    amplitude = robot_amplitude(still[0]) if amplitude is None else amplitude
     largest = max(float(np.abs(ds["link_deflection"].isel(centre_line_time=k)).max())
                   for k in instants) or 1.0
     factor = amplitude / largest

@@ -27,7 +27,7 @@ import numpy as np
 import xarray as xr
 
 from ..io.netcdf import global_attributes
-from ..io.pools import one_thread_per_worker
+from ..io.pools import POOL_OPTIONS, one_thread_per_worker
 from ..model import kinematics, limits
 from ..model.config import Case
 from ..model.trajectory import constant_pose, rotation_matrix
@@ -189,7 +189,7 @@ def workspace_map_parallel(case: Case, x, y, orientation=None, n_modes: int = 3,
         return workspace_map(case, x, y, orientation, n_modes)
     parts = [part for part in np.array_split(x, min(n_jobs * 4, len(x))) if part.size]
     with one_thread_per_worker():
-        maps = Parallel(n_jobs=n_jobs, backend="loky", inner_max_num_threads=1)(
+        maps = Parallel(n_jobs=n_jobs, **POOL_OPTIONS)(
             delayed(workspace_map)(case, part, y, orientation, n_modes) for part in parts)
     return xr.concat(maps, dim="x", data_vars="minimal", coords="minimal",
                      compat="override", combine_attrs="override")

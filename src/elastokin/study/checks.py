@@ -269,13 +269,13 @@ def _spread(r: Rows) -> CheckResult:
     sweep: below ``little_influence``)."""
     check, rows, options = r.check, r.rows, r.options
     spreads = _spreads(rows)
-    worst = max(spreads, key=spreads.get)
+    largest = max(spreads.values())
     text = (f"spread (max − min)/mean of {_label(check.quantity, check.statistic)} over "
             f"{len(rows) // max(len(spreads), 1)} cases: "
             + ", ".join(f"{'limb ' + lb if lb else 'all'} {s:.0%}" for lb, s in spreads.items()))
     reference = find_sweep(tuple(check.expect or ()), r.sweep_parameters) if check.expect else None
     if reference is None:
-        ok = spreads[worst] < options["little_influence"]
+        ok = largest < options["little_influence"]
         return CheckResult(check, bool(ok), text + f" (threshold {options['little_influence']:.0%})",
                            {"spread": spreads})
     ref = _spreads(select(r.table, reference, check.quantity, check.statistic, "*"))
@@ -287,7 +287,7 @@ def _spread(r: Rows) -> CheckResult:
                 + f": ratio up to {ratios[worst]:.2f} (limb {worst}; threshold "
                 f"{options['little_influence_relative']:g}); absolute threshold "
                 f"{options['little_influence']:.0%} "
-                f"{'met' if spreads[max(spreads, key=spreads.get)] < options['little_influence'] else 'not met'}")
+                f"{'met' if largest < options['little_influence'] else 'not met'}")
     return CheckResult(check, bool(ok), measured, {"spread": spreads, "reference": ref,
                                                    "ratio": ratios})
 

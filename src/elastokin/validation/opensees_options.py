@@ -120,14 +120,7 @@ def prestressed_robot_frequencies(structure, n_elements: int, n_modes: int) -> n
     robot = OpenSeesRobot(structure, n_elements)
     robot.ops = _Transformation(robot.ops, "PDelta")
     ops = robot.ops
-    robot.build(gravity=True)
-    ops.system("FullGeneral")
-    ops.test("NormDispIncr", 1e-12, 6)
-    ops.algorithm("Linear")
-    ops.integrator("LoadControl", 1.0)
-    ops.analysis("Static")
-    if ops.analyze(1) != 0:
-        raise RuntimeError("OpenSees static analysis failed")
+    robot.static_gravity()       # the prestress: the linear static state under gravity
     ops.loadConst("-time", 0.0)
     ops.wipeAnalysis()
     ops.constraints("Lagrange")
