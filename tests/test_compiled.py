@@ -16,6 +16,9 @@ from elastokin.solve.compiled import energy_balance_trajectory, integrate_trajec
 from elastokin.solve.newmark import Rayleigh, energy_balance, initial_acceleration, integrate
 
 REFERENCE = "config/reference.yaml"
+#: Compliant joints (docs/model.md §4.7): the springs enter every product and the energies.
+JOINTS = ("model.joint_stiffness.clamp_translation=1e8", "model.joint_stiffness.clamp_rotation=1e5",
+          "model.joint_stiffness.spherical_translation=2e8")
 
 
 def _system(overrides):
@@ -28,14 +31,20 @@ def _system(overrides):
     return case, asm, n_steps, asm.loads()
 
 
-@pytest.mark.parametrize("overrides, damped", [
-    ((), True),
-    (("discretization.element=hermite3",), True),
-    (("integration.initial_state=rest",), False),
+# energy_rtol: the tolerance of the energies against the largest kinetic + strain energy. The
+# parametric work sums differences of quadratic forms of nearly equal states; a joint spring's
+# quadratic form ½ k ζ² is ~10 times the total energy while its difference is small
+# (measured: 1.7e-12 with the springs below against 1.7e-13 rigid), so its round-off is larger.
+@pytest.mark.parametrize("overrides, damped, energy_rtol", [
+    ((), True, 1e-12),
+    (("discretization.element=hermite3",), True, 1e-12),
+    (("integration.initial_state=rest",), False, 1e-12),
     (("discretization.elements_per_link=3", "integration.beta=0.3025",
-      "integration.gamma=0.6"), True),
+      "integration.gamma=0.6"), True, 1e-12),
+    (JOINTS, True, 1e-11),
+    (("discretization.element=hermite3", "model.shear_deformation=true", *JOINTS), True, 1e-11),
 ])
-def test_compiled_trajectory_equals_the_step_by_step_path(overrides, damped):
+def test_compiled_trajectory_equals_the_step_by_step_path(overrides, damped, energy_rtol):
     case, asm, n_steps, loads = _system(overrides)
     integ = case.integration
     damping = Rayleigh(3.0, 2e-5) if damped else None
@@ -62,6 +71,7 @@ def test_compiled_trajectory_equals_the_step_by_step_path(overrides, damped):
     scale = np.abs(expected.kinetic + expected.strain).max()
     for name in ("kinetic", "strain", "external_work", "dissipated", "parametric_work",
                  "residual"):
-        assert np.abs(getattr(got, name) - getattr(expected, name)).max() <= 1e-12 * scale, name
+        assert np.abs(getattr(got, name) - getattr(expected, name)).max() <= energy_rtol * scale, \
+            name
     # the equation residual is itself round-off (~1e-12): compare it on the scale of 1
     assert np.abs(got.equation_residual - expected.equation_residual).max() <= 1e-13

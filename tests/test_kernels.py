@@ -126,11 +126,17 @@ def reference_assembler(overrides=(), n_steps=40):
     return case, solver.build_assembler(case, poses, solver.limb_kinematics(case, poses)[0])
 
 
+#: Compliant joints (docs/model.md §4.7): every joint a spring, the link vectors longer.
+JOINTS = ("model.joint_stiffness.clamp_translation=1e8", "model.joint_stiffness.clamp_rotation=1e5",
+          "model.joint_stiffness.spherical_translation=2e8")
+
+
+@pytest.mark.parametrize("joints", [(), JOINTS], ids=["rigid", "compliant joints"])
 @pytest.mark.parametrize("element", ["hermite5", "hermite3"])
-def test_combined_matrices_and_products_equal_the_assembled_ones(element):
+def test_combined_matrices_and_products_equal_the_assembled_ones(element, joints):
     # the power-stack assembly (one product per step) and the products kernel against the
     # dense diagonal scaling of the reference matrices (SystemAssembler.matrices)
-    _, asm = reference_assembler([f"discretization.element={element}"])
+    _, asm = reference_assembler([f"discretization.element={element}", *joints])
     rng = np.random.default_rng(11)
     x = rng.normal(size=(3, asm.n_dof))
     damping = Rayleigh(17.2, 1.75e-5)
@@ -154,10 +160,11 @@ def test_combined_matrices_and_products_equal_the_assembled_ones(element):
                                    atol=1e-15 * np.abs(A).max())
 
 
+@pytest.mark.parametrize("joints", [(), JOINTS], ids=["rigid", "compliant joints"])
 @pytest.mark.parametrize("element", ["hermite5", "hermite3"])
-def test_products_along_a_history_equal_the_assembled_matrices(element):
+def test_products_along_a_history_equal_the_assembled_matrices(element, joints):
     # the energy balance's batched products M_k X[k], K_k X[k] against the dense matrices
-    _, asm = reference_assembler([f"discretization.element={element}"])
+    _, asm = reference_assembler([f"discretization.element={element}", *joints])
     rng = np.random.default_rng(5)
     steps = np.array([0, 3, 17, 40, 40])
     X = rng.normal(size=(len(steps), asm.n_dof))

@@ -210,15 +210,11 @@ def test_compiled_trajectory_with_shear_deformation_equals_the_step_by_step_path
     reference = integrate(lambda k: asm.step(k, damping, loads[k]), n_steps, dt, u0, v0,
                           a0_initial=a0)
     compiled = integrate_trajectory(asm, loads, dt, u0, v0, a0, damping=damping)
-    # the two paths add the terms' products in a different order (loads + base, then each
-    # term; against loads + (base + terms)): round-off of the right-hand side, 1e-16, that the
-    # stiff link modes amplify in the velocity and acceleration (measured 2.2e-9 of the
-    # largest velocity over 200 steps; the displacement keeps 1e-12). The acceleration is
-    # a_0 (u_{n+1} − u_n) − …, a_0 = 1/(β Δt²) = 1e8 s⁻²: a displacement round-off of 1e-12 ×
-    # 3e-5 m becomes 3e-9 m/s² against a largest acceleration of 0.06 m/s², 5e-8 (measured 1.4e-8)
-    for name, tol in (("displacement", 1e-12), ("velocity", 1e-8), ("acceleration", 1e-7)):
+    # the two paths add the terms' products in the same order (the terms first, then the
+    # load), so they agree to round-off (measured: to the last bit)
+    for name in ("displacement", "velocity", "acceleration"):
         x, y = getattr(reference, name), getattr(compiled, name)
-        assert np.abs(x - y).max() <= tol * np.abs(x).max(), name
+        assert np.abs(x - y).max() <= 1e-12 * np.abs(x).max(), name
     every = np.arange(n_steps + 1)
     expected = energy_balance(reference, loads, lambda X: asm.product("M", X, every),
                               lambda X: asm.product("K", X, every), damping)

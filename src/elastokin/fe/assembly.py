@@ -36,10 +36,12 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
+from ..model.joints import RIGID_JOINTS, JointStiffness
 from ..model.spatial import cross
 from . import elements, geometric
 from .arrow import half_bandwidth, lower_band
 from .elements import BeamProperties
+from .joints import joint_matrix
 from .recovery import strain_recovery
 from .shear_link import ShearTables, ShearTerms, shear_tables, shear_terms
 from .stacks import power_stack as _power_stack
@@ -54,9 +56,13 @@ class LinkModel:
     """Reference matrices and DOF bookkeeping of one link of ``n_elements`` equal elements.
 
     The full link vector ζ is node-major (node 0 at the cylinder exit, node n_e at the spherical
-    joint), with the element's node-DOF order. ``free`` are the indices that stay unknowns, in
-    field-major order (:func:`field_major`), ``tip`` the three displacement DOF at the
-    spherical joint (tied to the platform).
+    joint), with the element's node-DOF order, then the joint node of a compliant spherical
+    joint (:mod:`elastokin.fe.joints`: three displacement entries, none with a rigid joint).
+    ``free`` are the indices that stay unknowns, in field-major order (:func:`field_major`),
+    ``tip`` the three displacement DOF tied to the platform: the tip node's with a rigid
+    spherical joint, the joint node's with a compliant one; ``spherical`` the tip node's
+    displacement DOF either way. ``joint`` is the springs' constant stiffness (N, N) of
+    compliant joints, None with rigid joints.
     """
 
     kind: str
@@ -71,18 +77,32 @@ class LinkModel:
     station_fraction: np.ndarray   # (n_stations,) stress stations along the link, 0…1
     recovery: dict                 # quantity -> (n_stations, N) reference recovery matrix
     shear: ShearTerms | None = None  # shear-deformable bending (M̂, K̂ then axial + torsion)
+    spherical: np.ndarray | None = None  # (3,) the tip node's displacement DOF
+    joint: np.ndarray | None = None      # (N, N) the joint springs, N/m and N·m/rad
 
     @property
     def n_dof(self) -> int:
         """Size of the full link vector."""
         return self.M_hat.shape[0]
 
-    def tiled(self, per_node: np.ndarray) -> np.ndarray:
-        """A per-node-DOF array (..., dpn) repeated over the link's nodes: (..., N)."""
+    @property
+    def n_node_dofs(self) -> int:
+        """Entries of the link vector that belong to the link's nodes (the rest: joint node)."""
+        return self.dofs_per_node * (self.n_elements + 1)
+
+    def tiled(self, per_node: np.ndarray, joint_value: float = 0.0) -> np.ndarray:
+        """A per-node-DOF array (..., dpn) repeated over the link's nodes, then
+        ``joint_value`` for the entries of the joint node: (..., N)."""
         per_node = np.asarray(per_node)
         shape = (*per_node.shape[:-1], self.n_elements + 1, per_node.shape[-1])
         # the same as np.tile along the last axis, without its per-repeat copies
-        return np.broadcast_to(per_node[..., None, :], shape).reshape(*shape[:-2], -1)
+        out = np.broadcast_to(per_node[..., None, :], shape).reshape(*shape[:-2], -1)
+        extra = self.n_dof - self.n_node_dofs
+        if extra:
+            out = np.concatenate(
+                [out, np.full((*per_node.shape[:-1], extra), joint_value, dtype=out.dtype)],
+                axis=-1)
+        return out
 
     @cached_property
     def tables(self) -> SolverTables:
@@ -113,24 +133,37 @@ class LinkModel:
 FIELD_ORDER: tuple[str, ...] = ("torsion", "bending_v", "bending_w", "axial")
 
 
-def field_major(kind: str, indices: np.ndarray) -> np.ndarray:
+#: The fields of the joint node's three entries (local u, v, w).
+JOINT_NODE_FIELDS: tuple[str, ...] = ("axial", "bending_v", "bending_w")
+
+
+def field_major(kind: str, indices: np.ndarray, n_node_dofs: int | None = None) -> np.ndarray:
     """Link-vector ``indices`` reordered field by field (in the order of :data:`FIELD_ORDER`),
-    keeping their order within a field."""
+    keeping their order within a field; indices from ``n_node_dofs`` on are the joint node's
+    (:data:`JOINT_NODE_FIELDS`), last in their fields, next to the tip node they spring to."""
     lay = elements.layout(kind)
     rank = np.array([FIELD_ORDER.index(f) for f in lay.field])
     indices = np.asarray(indices)
-    return indices[np.lexsort((indices, rank[indices % lay.dofs_per_node]))]
+    of_index = rank[indices % lay.dofs_per_node]
+    if n_node_dofs is not None:
+        joint_rank = np.array([FIELD_ORDER.index(f) for f in JOINT_NODE_FIELDS])
+        in_joint = indices >= n_node_dofs
+        of_index = np.where(in_joint, joint_rank[np.clip(indices - n_node_dofs, 0, 2)],
+                            of_index)
+    return indices[np.lexsort((indices, of_index))]
 
 
 @lru_cache(maxsize=32)
 def link_model(kind: str, n_elements: int, props: BeamProperties,
-               stations_per_element: int = 2, shear_coefficient: float | None = None
-               ) -> LinkModel:
+               stations_per_element: int = 2, shear_coefficient: float | None = None,
+               joints: JointStiffness = RIGID_JOINTS) -> LinkModel:
     """Assemble the reference matrices of a link and its constraint bookkeeping.
 
     With ``shear_coefficient`` κ (``hermite3`` only) the link's bending is shear-deformable
     (:mod:`elastokin.fe.timoshenko`): M̂, K̂ hold the axial and torsion fields and
-    :attr:`LinkModel.shear` the weighted bending terms.
+    :attr:`LinkModel.shear` the weighted bending terms. With compliant ``joints``
+    (:mod:`elastokin.fe.joints`) the DOF of a compliant joint are free and
+    :attr:`LinkModel.joint` holds its springs.
 
     Cached: the same arguments return the same (immutable, read-only arrays) model, so that
     its :attr:`LinkModel.tables` are built once per process.
@@ -138,7 +171,8 @@ def link_model(kind: str, n_elements: int, props: BeamProperties,
     lay = elements.layout(kind)
     dpn = lay.dofs_per_node
     n_nodes = n_elements + 1
-    N = dpn * n_nodes
+    n_nodes_dof = dpn * n_nodes
+    N = n_nodes_dof + joints.n_joint_dofs
     Me, Ke = elements.reference_matrices(kind)
     if shear_coefficient is not None:
         if kind != "hermite3":
@@ -153,27 +187,39 @@ def link_model(kind: str, n_elements: int, props: BeamProperties,
         K_hat[idx, idx] += Ke
 
     disp, angle, curv = lay.displacement_dofs, lay.angle_dofs, lay.curvature_dofs
-    clamped = np.concatenate([disp, angle])                 # node 0
-    tip = n_elements * dpn + disp
+    spherical = n_elements * dpn + disp
+    joint_node = np.arange(n_nodes_dof, N)
+    tip = spherical if joints.spherical_translation is None else joint_node
     tip_zero = n_elements * dpn + curv                      # no moment, no torque at S_m
-    fixed = np.concatenate([clamped, tip, tip_zero])
-    free = field_major(kind, np.setdiff1d(np.arange(N), fixed))
+    fixed = [tip, tip_zero]
+    if joints.clamp_translation is None:
+        fixed.append(disp)                                  # node 0
+    if joints.clamp_rotation is None:
+        fixed.append(angle)
+    free = field_major(kind, np.setdiff1d(np.arange(N), np.concatenate(fixed)), n_nodes_dof)
+    joint = None if joints.rigid else _read_only(
+        joint_matrix(joints, N, disp, angle, spherical, joint_node))
 
     xi = np.linspace(0.0, 1.0, stations_per_element + 1)
     rows = strain_recovery(kind, xi)
     n_st = n_elements * stations_per_element + 1
-    recovery = {quantity: _read_only(_station_matrix(rows[quantity], n_elements,
-                                                     stations_per_element, dpn))
+    recovery = {quantity: _read_only(_padded(_station_matrix(rows[quantity], n_elements,
+                                                             stations_per_element, dpn), N))
                 for quantity in STRAIN_ORDERS}
     shear = None if shear_coefficient is None else shear_terms(
-        shear_coefficient, n_elements, xi, stations_per_element)
+        shear_coefficient, n_elements, xi, stations_per_element, N)
     return LinkModel(
         kind=kind, n_elements=n_elements, props=props, dofs_per_node=dpn,
         M_hat=_read_only(M_hat), K_hat=_read_only(K_hat), free=_read_only(free),
         tip=_read_only(np.array(tip)), node_fraction=_read_only(np.linspace(0.0, 1.0, n_nodes)),
         station_fraction=_read_only(np.linspace(0.0, 1.0, n_st)), recovery=recovery,
-        shear=shear,
+        shear=shear, spherical=_read_only(np.array(spherical)), joint=joint,
     )
+
+
+def _padded(B: np.ndarray, N: int) -> np.ndarray:
+    """Rows on the link's node DOF (..., n) with zero columns for the joint node: (..., N)."""
+    return np.concatenate([B, np.zeros((*B.shape[:-1], N - B.shape[-1]))], axis=-1)
 
 
 def _read_only(a: np.ndarray) -> np.ndarray:
@@ -265,6 +311,8 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     load[..., lay.index("theta_z")] = slope_local[..., None, 1]
     load[..., lay.index("theta_y")] = -slope_local[..., None, 2]
     link_load = load.reshape(load.shape[0], load.shape[1], -1)
+    if link.n_dof > link.n_node_dofs:          # the joint node carries no mass: no load
+        link_load = np.pad(link_load, ((0, 0), (0, 0), (0, link.n_dof - link.n_node_dofs)))
 
     platform = mechanism.platform
     R = poses.rotation
@@ -310,7 +358,10 @@ class SolverTables:
     mass powers (``is_mass``), ``powers`` (P,) their exponents of L_e, ``w`` the half-bandwidth
     of a link's free block; for :func:`elastokin.fe.link_kernels.link_products`: the field-major
     ``order`` of the link vector, M̂ and K̂ in that order in band storage, the positions of the
-    free and tip DOF in it.
+    free and tip DOF in it; ``joint_band`` (J, N, w_o + 1) the springs of compliant joints in
+    that order (J = 1; J = 0 with rigid joints), their product with scale 1 (they do not
+    depend on the element length), and their blocks a last stiffness row of ``stack``
+    (power 0).
     """
 
     M_blocks: tuple
@@ -324,6 +375,7 @@ class SolverTables:
     K_band: np.ndarray
     free_position: np.ndarray
     tip_position: np.ndarray
+    joint_band: np.ndarray
     shear: ShearTables | None = None
 
 
@@ -338,23 +390,30 @@ def solver_tables(link: LinkModel) -> SolverTables:
     c_t, e_t, c_s, e_s = length_monomials(link)
     w = max(half_bandwidth(M_blocks[0]), half_bandwidth(K_blocks[0]))
     terms = () if link.shear is None else (*link.shear.M_terms, *link.shear.K_terms)
-    for A in terms:
+    joints = () if link.joint is None else (link.joint,)
+    for A in (*terms, *joints):
         w = max(w, half_bandwidth(A[np.ix_(f, f)]))
     p_K, stack_K = _power_stack(link.K_hat, c_s, e_s, f, c, w)
     p_M, stack_M = _power_stack(link.M_hat, c_t, e_t, f, c, w)
+    for A in joints:
+        # a constant term: scale 1, power 0 of the element length
+        p_J, stack_J = _power_stack(A, np.ones(link.n_dof), np.zeros(link.n_dof), f, c, w)
+        p_K, stack_K = np.concatenate([p_K, p_J]), np.concatenate([stack_K, stack_J])
 
     # the products kernel holds a link vector in field-major order (narrow bands)
-    order = field_major(link.kind, np.arange(link.n_dof)).astype(np.int64)
+    order = field_major(link.kind, np.arange(link.n_dof), link.n_node_dofs).astype(np.int64)
     position = np.argsort(order)
     M_o, K_o = link.M_hat[np.ix_(order, order)], link.K_hat[np.ix_(order, order)]
     w_o = max(half_bandwidth(M_o), half_bandwidth(K_o),
-              *(half_bandwidth(A[np.ix_(order, order)]) for A in terms))
+              *(half_bandwidth(A[np.ix_(order, order)]) for A in (*terms, *joints)))
+    joint_band = np.array([lower_band(A[np.ix_(order, order)], w_o) for A in joints])
     return SolverTables(
         M_blocks=M_blocks, K_blocks=K_blocks, w=w, powers=np.concatenate([p_K, p_M]),
         is_mass=np.concatenate([np.zeros(p_K.size), np.ones(p_M.size)]),
         stack=np.concatenate([stack_K, stack_M]), order=order,
         M_band=lower_band(M_o, w_o), K_band=lower_band(K_o, w_o),
         free_position=position[f].astype(np.int64), tip_position=position[c].astype(np.int64),
+        joint_band=joint_band.reshape(len(joints), link.n_dof, w_o + 1),
         shear=None if link.shear is None else shear_tables(
             link.shear, length_monomials(link), f, c, w, order, w_o))
 

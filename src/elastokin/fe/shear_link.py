@@ -61,9 +61,12 @@ def _assemble(Ae: np.ndarray, n_elements: int, dpn: int) -> np.ndarray:
     return A
 
 
-def shear_terms(kappa: float, n_elements: int, xi: np.ndarray, spe: int) -> ShearTerms:
+def shear_terms(kappa: float, n_elements: int, xi: np.ndarray, spe: int,
+                n_dof: int | None = None) -> ShearTerms:
     """The :class:`ShearTerms` of a ``hermite3`` link of ``n_elements`` elements with shear
-    coefficient ``kappa``, stresses at the points ``xi`` (spe + 1) of each element."""
+    coefficient ``kappa``, stresses at the points ``xi`` (spe + 1) of each element, on a link
+    vector of ``n_dof`` entries (by default the nodes' DOF; more: a joint node, untouched by
+    the terms)."""
     from . import timoshenko
 
     lay = elements.layout("hermite3")
@@ -74,7 +77,13 @@ def shear_terms(kappa: float, n_elements: int, xi: np.ndarray, spe: int) -> Shea
     code = {"bending_v": 1, "bending_w": 2}
     plane = np.tile(np.array([code.get(f, 0) for f in lay.field]), n_elements + 1)
     rows = timoshenko.curvature_rows(xi)
-    recovery = {q: _read_only(station_matrix(R, n_elements, spe, dpn)) for q, R in rows.items()}
+    recovery = {q: station_matrix(R, n_elements, spe, dpn) for q, R in rows.items()}
+    extra = 0 if n_dof is None else n_dof - dpn * (n_elements + 1)
+    if extra:
+        M_terms, K_terms = (np.pad(A, ((0, 0), (0, extra), (0, extra))) for A in (M_terms, K_terms))
+        plane = np.pad(plane, (0, extra))
+        recovery = {q: np.pad(R, ((0, 0), (0, extra))) for q, R in recovery.items()}
+    recovery = {q: _read_only(R) for q, R in recovery.items()}
     return ShearTerms(float(kappa), _read_only(M_terms), _read_only(K_terms),
                       _read_only(plane.astype(np.int64)), recovery)
 

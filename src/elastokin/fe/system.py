@@ -62,6 +62,7 @@ class KernelArrays:
     shear_root_mass: np.ndarray
     shear_root_stiffness: np.ndarray
     shear_plane: np.ndarray
+    joint_band: np.ndarray
 
 
 class SystemAssembler:
@@ -77,6 +78,10 @@ class SystemAssembler:
     With a shear-deformable link (:attr:`~elastokin.fe.assembly.LinkModel.shear`) the bending
     terms' weights a_j(L_e) L_e^p are further columns of the length powers, and each product
     adds the terms Σ_j diag(t_j) M̂_j diag(t_j) with t_j = t √a_j (:meth:`term_scales`).
+
+    With compliant joints (:attr:`~elastokin.fe.assembly.LinkModel.joint`) K_q includes the
+    springs, a constant term of each link's stiffness (:mod:`elastokin.fe.joints`), and so
+    does the Rayleigh damping's K_q.
     """
 
     def __init__(self, link: LinkModel, structure: StructureHistory,
@@ -187,7 +192,7 @@ class SystemAssembler:
             element_position=geo.element_position,
             shear_M_band=c(sh_M, dtype=float), shear_K_band=c(sh_K, dtype=float),
             shear_root_mass=c(root_m, dtype=float), shear_root_stiffness=c(root_s, dtype=float),
-            shear_plane=c(plane, dtype=np.int64))
+            shear_plane=c(plane, dtype=np.int64), joint_band=c(tables.joint_band, float))
 
     def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""
@@ -210,6 +215,11 @@ class SystemAssembler:
         M = self._arrow(self._M, t, T, self.structure.platform_mass[k])
         K = self._arrow(self._K, s, T, np.zeros((6, 6)))
         f, c = self.link.free, self.link.tip
+        if self.link.joint is not None:
+            J = self.link.joint
+            ones = np.ones_like(s)
+            K = K + self._arrow((J[np.ix_(f, f)], J[np.ix_(f, c)], J[np.ix_(c, c)]), ones, T,
+                                np.zeros((6, 6)))
         for j in range(self.n_terms):
             tj, sj = self.term_scales(j, k)
             Mj, Kj = self.link.shear.M_terms[j], self.link.shear.K_terms[j]
@@ -270,8 +280,9 @@ class SystemAssembler:
         return KedStep(self, k, damping, self.load(k) if load is None else load)
 
     def link_matrices(self, k: int) -> tuple[np.ndarray, np.ndarray]:
-        """Full-link (M, K), each (n_l, N, N), local frames, at instant k (before constraints);
-        K includes the geometric stiffness if the assembler has axial forces."""
+        """Full-link (M, K), each (n_l, N, N), local frames, at instant k (before constraints):
+        the links' own matrices, without the springs of compliant joints; K includes the
+        geometric stiffness if the assembler has axial forces."""
         t, s = self.scales(k)
         K = s[:, :, None] * self.link.K_hat * s[:, None, :]
         M = t[:, :, None] * self.link.M_hat * t[:, None, :]
@@ -362,6 +373,11 @@ class SystemAssembler:
                 (tables.shear.M_band if mass else tables.shear.K_band)[j],
                 tables.free_position, tables.tip_position, pick(self._transfer),
                 np.zeros((0, 6, 6)), np.ascontiguousarray(q, dtype=float))
+        for band in (() if mass else tables.joint_band):
+            out += link_kernels.link_product_along(
+                np.ones((len(k), *self._s.shape[1:])), tables.order, band,
+                tables.free_position, tables.tip_position, pick(self._transfer),
+                np.zeros((0, 6, 6)), np.ascontiguousarray(q, dtype=float))
         if not mass and self.axial_force is not None:
             out += self.geometric_product(np.asarray(q, dtype=float), k)
         return out
@@ -377,14 +393,15 @@ class SystemAssembler:
     def link_end_forces(self, q: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Forces (n_l, 3), fixed frame, that the structure applies on each link at its
         cylinder exit (the clamp reaction) and at its spherical joint (the platform), from the
-        link's own stiffness, deformation and load: K_m ζ_m − F_m at those DOF (statics)."""
+        link's own stiffness, deformation and load: K_m ζ_m − F_m at those DOF (statics; with
+        compliant joints, the springs' forces)."""
         _, K = self.link_matrices(k)
         zeta = self.link_dofs(np.asarray(q)[None], np.array([k]))[0]
         residual = np.einsum("kij,kj->ki", K, zeta) - self.link_loads(k)
         frames = self.structure.frames[k]
         disp = elements.layout(self.link.kind).displacement_dofs
         clamp = np.einsum("kab,kb->ka", frames, residual[:, disp])
-        tip = np.einsum("kab,kb->ka", frames, residual[:, self.link.tip])
+        tip = np.einsum("kab,kb->ka", frames, residual[:, self.link.spherical])
         return clamp, tip
 
     def strains(self, q: np.ndarray, k: np.ndarray) -> dict[str, np.ndarray]:
@@ -449,6 +466,13 @@ class KedStep:
                 tables.shear.M_band[j], tables.shear.K_band[j], tables.free_position,
                 tables.tip_position, asm._transfer[k], np.zeros((6, 6)), xm, xd, xk,
                 self.a, self.b)
+        for band in tables.joint_band:
+            # the springs: no mass (t = 0), scale 1 (they do not depend on the element length)
+            shape = asm._s.shape[1:]
+            y = y + link_kernels.link_products(
+                np.zeros(shape), np.ones(shape), tables.order, tables.M_band, band,
+                tables.free_position, tables.tip_position, asm._transfer[k], np.zeros((6, 6)),
+                xm, xd, xk, self.a, self.b)
         if asm.axial_force is not None and x_stiffness is not None:
             y = y + asm.geometric_product(xk[None], np.array([k]))[0]
         return y

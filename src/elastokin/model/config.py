@@ -22,6 +22,7 @@ import numpy as np
 import yaml
 
 from ..errors import ConfigError, ConfigWarning
+from .joints import RIGID_JOINTS, JointStiffness
 from .materials import Material, Section, builtin_materials
 from .mechanism import Limb, Mechanism, Platform
 from .schema import validate_against
@@ -81,11 +82,15 @@ class ModelOptions:
     ``shear_deformation``: Timoshenko links, shear strain and rotary inertia of bending
     (docs/model.md §4.6), with the ``hermite3`` element only; ``shear_coefficient`` κ, a number
     or ``"cowper"`` (6(1 + ν)/(7 + 6ν) of the solid circle, ν of the link material).
+
+    ``joint_stiffness``: springs in place of the rigid clamp at the cylinder exit and the rigid
+    spherical joint (:class:`~elastokin.model.joints.JointStiffness`, docs/model.md §4.7).
     """
 
     geometric_stiffness: bool = False
     shear_deformation: bool = False
     shear_coefficient: float | str = "cowper"
+    joint_stiffness: JointStiffness = RIGID_JOINTS
 
 
 @dataclass(frozen=True)
@@ -122,6 +127,13 @@ class Case:
     @property
     def text(self) -> str:
         return yaml.safe_dump(self.settings, sort_keys=False)
+
+
+def _model_options(model: dict) -> ModelOptions:
+    options = dict(model)
+    if "joint_stiffness" in options:
+        options["joint_stiffness"] = JointStiffness(**options["joint_stiffness"])
+    return ModelOptions(**options)
 
 
 @cache
@@ -350,6 +362,6 @@ def build_case(settings: dict) -> Case:
         modal=Modal(**settings["modal"]),
         stress_formula=settings["stress"]["formula"],
         settings=settings,
-        model=ModelOptions(**settings.get("model", {})),
+        model=_model_options(settings.get("model", {})),
         output=Output(**settings.get("output", {})),
     )

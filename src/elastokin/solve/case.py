@@ -77,7 +77,7 @@ def build_assembler(case: Case, poses, kin) -> SystemAssembler:
     mech, disc = case.mechanism, case.discretization
     props = beam_properties(mech.link_material, mech.section)
     link = link_model(disc.element, disc.elements_per_link, props, disc.stations_per_element,
-                      shear_coefficient(case))
+                      shear_coefficient(case), case.model.joint_stiffness)
     structure = structure_history(link, mech, poses, kin)
     assembler = SystemAssembler(link, structure)
     if case.model.geometric_stiffness:

@@ -34,21 +34,24 @@ from .newmark import EnergyBalance, NewmarkResult, Rayleigh
 def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers, stack, n_f, w,
                   transfer, platform_mass, t, s, order, M_band, K_band, free, tip,
                   c, c_mass, ray_a, ray_b, sh_M_band, sh_K_band, sh_root_m, sh_root_s,
-                  sh_plane):
+                  sh_plane, joint_band):
     """Steps ``first`` … ``last − 1`` → ``first + 1`` … ``last`` of the Newmark integration of
     the KED system, in place in U, V, A (n_t, n_dof), from the state in row ``first``.
 
     ``c`` holds a_0 … a_5, dt (1 − γ), dt γ; ``weights_of_powers`` (P,) the weights of the
     stiffness and mass powers in K̂; ``c_mass`` the weight of M_q in K̂ (for the platform's
     mass). The shear terms of a Timoshenko link (``sh_*``, none for Euler-Bernoulli: shape
-    (0, ...)) add their products with the scale vectors t_j = t √a_j (:func:`_term_scale`).
-    Returns (0, 0) or (the step, 1 + the pivot) where K̂ was not positive definite.
+    (0, ...)) add their products with the scale vectors t_j = t √a_j (:func:`_term_scale`),
+    the springs of compliant joints (``joint_band``, none: shape (0, ...)) theirs with scale 1
+    and no mass. Returns (0, 0) or (the step, 1 + the pivot) where K̂ was not positive definite.
     """
     n = U.shape[1]
     zero = np.zeros(n)
     zero66 = np.zeros((6, 6))
     tj = np.empty(t.shape[1:])
     sj = np.empty(t.shape[1:])
+    no_mass = np.zeros(t.shape[1:])
+    unit = np.ones(t.shape[1:])
     n_l, P = length_powers.shape[1], length_powers.shape[2]
     weights = np.empty((n_l, P))
     xm = np.empty(n)
@@ -68,14 +71,19 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
             inertia[i] = c[2] * v[i] + c[3] * a[i]
             xm[i] = c[0] * u[i] + inertia[i]
             xd[i] = c[1] * u[i] + c[4] * v[i] + c[5] * a[i]
-        rhs = loads[k] + link_products(t[k], s[k], order, M_band, K_band, free, tip,
-                                       transfer[k], platform_mass[k], xm, xd, zero, ray_a,
-                                       ray_b)
+        # the products of the terms summed first, then the load: the order of KedStep.apply
+        # and newmark.integrate, so that the two paths agree to the last bit
+        y = link_products(t[k], s[k], order, M_band, K_band, free, tip, transfer[k],
+                          platform_mass[k], xm, xd, zero, ray_a, ray_b)
         for j in range(sh_M_band.shape[0]):
             _term_scale(t[k], sh_root_m[k], j, sh_plane, tj)
             _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
-            rhs += link_products(tj, sj, order, sh_M_band[j], sh_K_band[j], free, tip,
-                                 transfer[k], zero66, xm, xd, zero, ray_a, ray_b)
+            y += link_products(tj, sj, order, sh_M_band[j], sh_K_band[j], free, tip,
+                               transfer[k], zero66, xm, xd, zero, ray_a, ray_b)
+        for j in range(joint_band.shape[0]):
+            y += link_products(no_mass, unit, order, M_band, joint_band[j], free, tip,
+                               transfer[k], zero66, xm, xd, zero, ray_a, ray_b)
+        rhs = loads[k] + y
         x, status = arrow_factor_solve(head, coupling, band, rhs)
         if status:
             return k, status
@@ -222,7 +230,7 @@ def _dot(x, y):
 @njit(cache=True)
 def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfer,
                  platform_mass, ray_a, ray_b, axial, length, Gr, gexp, pos, sh_M_band,
-                 sh_K_band, sh_root_m, sh_root_s, sh_plane):
+                 sh_K_band, sh_root_m, sh_root_s, sh_plane, joint_band):
     """The per-instant terms of the energy balance in one pass over the history.
 
     Returns ``terms`` (n_t, 6): kinetic ½ u̇ᵀMu̇, strain ½ uᵀKu, the dissipated work of the step
@@ -233,8 +241,10 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
 
     K is K_e + K_G when ``axial`` (n_t, n_l, n_e) holds element forces (shape (0, 0, 0): no
     geometric stiffness); the damping C = a M + b K_e is of the elastic stiffness. The shear
-    terms of a Timoshenko link (``sh_*``) add to M and K as in :func:`newmark_steps`.
+    terms of a Timoshenko link (``sh_*``) and the springs of compliant joints
+    (``joint_band``) add to M and K as in :func:`newmark_steps`.
     """
+    unit = np.ones(t.shape[1:])
     n_terms = sh_M_band.shape[0]
     tj = np.empty(t.shape[1:])
     sj = np.empty(t.shape[1:])
@@ -270,6 +280,9 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
             MA += extra
             _product(sj, order, sh_K_band[j], free, tip, T, U[k], z, y, extra)
             KU += extra
+        for j in range(joint_band.shape[0]):
+            _product(unit, order, joint_band[j], free, tip, T, U[k], z, y, extra)
+            KU += extra
         if geometric:
             _geometric(axial[k], length[k], Gr, gexp, pos, free, tip, T, U[k], z, y, KU)
         if ray_b != 0.0:
@@ -277,6 +290,9 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
             for j in range(n_terms):
                 _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
                 _product(sj, order, sh_K_band[j], free, tip, T, V[k], z, y, extra)
+                KV += extra
+            for j in range(joint_band.shape[0]):
+                _product(unit, order, joint_band[j], free, tip, T, V[k], z, y, extra)
                 KV += extra
         else:
             KV[:] = 0.0
@@ -307,6 +323,9 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
                 terms[k, 3] += 0.5 * (
                     _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k - 1], z)
                     + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k - 1], z))
+            for j in range(joint_band.shape[0]):
+                terms[k, 3] += 0.5 * _quadratic(unit, order, joint_band[j], free, tip, T,
+                                                U[k - 1], z)
         if k + 1 < n_t:
             terms[k + 1, 4] = 0.5 * (_quadratic(t[k], order, M_band, free, tip, T, V[k + 1], z)
                                      + _platform_quadratic(M0, V[k + 1])
@@ -320,6 +339,9 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
                 terms[k + 1, 4] += 0.5 * (
                     _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k + 1], z)
                     + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k + 1], z))
+            for j in range(joint_band.shape[0]):
+                terms[k + 1, 4] += 0.5 * _quadratic(unit, order, joint_band[j], free, tip, T,
+                                                    U[k + 1], z)
         r2 = 0.0
         norms[:] = 0.0
         for i in range(n):
@@ -386,7 +408,7 @@ def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0,
             arr.n_f, arr.w, arr.transfer, arr.platform_mass, arr.t, arr.s, arr.order,
             arr.M_band, arr.K_band, arr.free, arr.tip, c, c_mass, ray_a, ray_b,
             arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass, arr.shear_root_stiffness,
-            arr.shear_plane)
+            arr.shear_plane, arr.joint_band)
         if status:
             raise SingularConfigurationError(
                 f"the system matrix is not positive definite at step {step} (pivot "
@@ -408,7 +430,7 @@ def energy_balance_trajectory(asm: SystemAssembler, history: NewmarkResult, load
                          arr.platform_mass, ray_a, ray_b, arr.axial_force, arr.element_length,
                          arr.Gr, arr.geometric_exponent, arr.element_position,
                          arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass,
-                         arr.shear_root_stiffness, arr.shear_plane)
+                         arr.shear_root_stiffness, arr.shear_plane, arr.joint_band)
     kinetic, strain = terms[:, 0], terms[:, 1]
     dU = np.diff(U, axis=0)
     external = np.concatenate([[0.0], np.cumsum(np.einsum("ti,ti->t", dU,

@@ -57,6 +57,6 @@ def static_axial_forces(asm: SystemAssembler) -> np.ndarray:
     n_t = U.shape[0]
     zeta = asm.link_dofs(U, np.arange(n_t))
     u_index = elements.layout(link.kind).index("u")
-    u = zeta[..., u_index::link.dofs_per_node]                       # (n_t, n_l, n_nodes)
+    u = zeta[..., u_index:link.n_node_dofs:link.dofs_per_node]       # (n_t, n_l, n_nodes)
     EA = link.props.rigidity("axial")
     return EA * np.diff(u, axis=-1) / asm.structure.element_length[..., None]

@@ -30,7 +30,8 @@ def elastokin_node_motion(asm, q, k: int = 0) -> np.ndarray:
     lay = elements.layout(asm.link.kind)
     zeta = asm.link_dofs(np.asarray(q)[None], np.array([k]))[0]
     n_l = zeta.shape[0]
-    nodes = zeta.reshape(n_l, asm.link.n_elements + 1, lay.dofs_per_node)
+    nodes = zeta[:, :asm.link.n_node_dofs].reshape(n_l, asm.link.n_elements + 1,
+                                                    lay.dofs_per_node)
     F = asm.structure.frames[k][:, None]                            # (n_l, 1, 3, 3)
     trans = (F @ nodes[..., lay.displacement_dofs, None])[..., 0]
     rot = (F @ nodes[..., lay.angle_dofs, None])[..., 0]

@@ -367,7 +367,7 @@ class OpenSeesRobot:
         Lagrange handler: [[K, Gᵀ], [G, 0]] with G the rows of the clamps and of the
         rigidLink/equalDOF objects of the joints, as OpenSees built them. The nodal equations
         are those of ``nodeDOFs``, the rest are the multipliers. G u = 0 is solved exactly for
-        the dependent DOF (clamped nodes, joint nodes J_m, pins P_m, tip translations, the
+        the dependent DOF (the fixed DOF, joint nodes J_m, pins P_m, tip translations, the
         platform's point masses if any):
         u = Z u_I, with u_I the platform's 6 DOF, the interior link nodes and the tip
         rotations, in OpenSees' equation order (``labels``).
@@ -397,12 +397,12 @@ class OpenSeesRobot:
         if np.abs(out["M"][np.ix_(multipliers, nodal)] - G).max() != 0.0:
             raise RuntimeError("OpenSees: the constraint rows differ between K and M")
         position = {eq: i for i, eq in enumerate(nodal)}
-        dependent = []
+        dependent = [ops.nodeDOFs(tag)[dof - 1] for tag in ops.getFixedNodes()
+                     for dof in ops.getFixedDOFs(tag)]
         if not self.diagonal_inertia:
             for tag in self.INERTIA_NODES:
                 dependent += ops.nodeDOFs(tag)
         for k in range(self.s.n_links):
-            dependent += ops.nodeDOFs(self.node_tag(k, 0))
             dependent += ops.nodeDOFs(self.joint_tag(k)) + ops.nodeDOFs(self.pin_tag(k))
             dependent += ops.nodeDOFs(self.node_tag(k, self.n_elements))[:3]
         dep = np.array([position[eq] for eq in dependent])

@@ -194,3 +194,25 @@ properties:
         oneOf:
           - {const: cowper}
           - {type: number, exclusiveMinimum: 0, maximum: 2}
+      joint_stiffness:
+        type: object
+        additionalProperties: false
+        description: >
+          springs in place of the rigid joints of each link; a key left out or null is a
+          rigid joint (the default: every joint rigid)
+        properties:
+          clamp_translation:
+            description: translational spring at the cylinder exit, N/m
+            oneOf:
+              - {type: "null"}
+              - {type: number, exclusiveMinimum: 0}
+          clamp_rotation:
+            description: rotational spring (twist and bending) at the cylinder exit, N m/rad
+            oneOf:
+              - {type: "null"}
+              - {type: number, exclusiveMinimum: 0}
+          spherical_translation:
+            description: translational spring at the spherical joint, N/m
+            oneOf:
+              - {type: "null"}
+              - {type: number, exclusiveMinimum: 0}

@@ -1,0 +1,135 @@
+"""Compliant joints (``model.joint_stiffness``, docs/model.md §4.7): springs at the clamp and at
+the spherical joint in place of the rigid joints.
+
+Truths, and why each tolerance is that size:
+
+* **springs in series** (statics of the Euler-Bernoulli cantilever): a link clamped through
+  springs k_ct, k_cr and pinned to the platform through k_st is, at its tip, a spring of
+  1/k_axial = 1/k_ct + L/EA + 1/k_st along the link and 1/k_lateral = 1/k_ct + L²/k_cr +
+  L³/3EI + 1/k_st across it (the spherical joint carries no moment). The robot's static
+  stiffness condensed onto the platform is then Σ_m T_mᵀ diag(k_axial, k_lateral, k_lateral)
+  T_m (paper (10)); the cubic and quintic elements hold the exact static solution of a tip
+  load, so the two agree to round-off (1e-9 of the largest term: the condensation of a
+  matrix whose entries span seven decades);
+* **OpenSees** ``zeroLength`` springs (:mod:`elastokin.validation.opensees_joints`, its own
+  closed-form tests in ``tests/test_joints_opensees.py``) on the same structure: the same
+  classical cubic element with a consistent mass, so the frequencies agree to 1e-9, as for the
+  rigid model in ``tests/test_opensees.py``;
+* **the rigid limit**: a penalty spring k on a constraint moves an eigenvalue by O(1/k), so the
+  frequencies approach today's model with an observed order 1 (fitted, ±0.05) as the springs
+  stiffen;
+* **Rayleigh's monotonicity** (Courant–Fischer): releasing a rigid joint into a spring, or
+  softening a spring, cannot raise a frequency.
+"""
+
+import numpy as np
+import pytest
+
+import elastokin
+from elastokin.errors import ConfigError
+from elastokin.solve.modal import natural_frequencies
+from elastokin.validation.elastokin_side import elastokin_at_pose
+from elastokin.validation.poses import case_at_pose
+
+pytestmark = pytest.mark.filterwarnings("ignore::elastokin.errors.ConfigWarning")
+
+KEYS = ("clamp_translation", "clamp_rotation", "spherical_translation")
+#: A rod guide and a ball joint of ordinary stiffness (assumed), N/m, N·m/rad, N/m.
+SPRINGS = {"clamp_translation": 2e8, "clamp_rotation": 3e5, "spherical_translation": 1e8}
+
+
+def _case(springs, element="hermite3", n_elements=4, radius=0.02):
+    case = case_at_pose(0.0, radius, element, n_elements)
+    settings = {**case.settings, "model": {"joint_stiffness": dict(springs)}}
+    return elastokin.build_case(settings)
+
+
+def _frequencies(springs, n_modes=8, **kw):
+    asm = elastokin_at_pose(_case(springs, **kw))[0]
+    M, K = asm.banded_matrices(0)
+    return natural_frequencies(K, M, n_modes)
+
+
+@pytest.mark.parametrize("element", ["hermite3", "hermite5"])
+@pytest.mark.parametrize("springs", [SPRINGS, {"clamp_rotation": 3e5},
+                                     {"spherical_translation": 1e8}],
+                         ids=["all", "clamp rotation", "spherical"])
+def test_platform_stiffness_is_the_links_and_joints_in_series(springs, element):
+    asm, _, K, _, _ = elastokin_at_pose(_case(springs, element))
+    D = K.to_dense()
+    condensed = D[:6, :6] - D[:6, 6:] @ np.linalg.solve(D[6:, 6:], D[6:, :6])
+
+    props = asm.link.props
+    L = asm.structure.element_length[0] * asm.link.n_elements            # (n_l,) exposed
+    k = {key: springs.get(key) for key in KEYS}
+    inv = lambda x: 0.0 if x is None else 1.0 / x                        # rigid: no compliance
+    joints = inv(k["clamp_translation"]) + inv(k["spherical_translation"])
+    axial = 1.0 / (joints + L / (props.E * props.A))
+    lateral = 1.0 / (joints + L**2 * inv(k["clamp_rotation"]) + L**3 / (3 * props.E * props.Iy))
+    T = asm.structure.transfer[0]
+    expected = sum(T[m].T @ np.diag([axial[m], lateral[m], lateral[m]]) @ T[m]
+                   for m in range(len(L)))
+    np.testing.assert_allclose(condensed, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+
+
+def test_link_forces_still_balance_the_platform_weight():
+    # Newton for the platform: the springs' forces on it carry its weight
+    case = _case(SPRINGS)
+    asm, _, _, _, q = elastokin_at_pose(case)
+    _, tip = asm.link_end_forces(q, 0)
+    m, g = case.mechanism.platform.mass, case.mechanism.gravity
+    np.testing.assert_allclose(-tip.sum(axis=0) + m * g, 0, atol=1e-9 * m * np.linalg.norm(g))
+
+
+def test_frequencies_equal_opensees_zero_length_springs():
+    opensees = pytest.importorskip("elastokin.validation.opensees_joints")
+    from elastokin.validation.opensees_model import pose_structure, single_threaded_blas
+
+    n_modes = 8
+    case = _case(SPRINGS)
+    ek = _frequencies(SPRINGS, n_modes)
+    with single_threaded_blas():
+        os_ = opensees.compliant_robot_frequencies(pose_structure(case), 4, n_modes, **SPRINGS)
+    assert ek == pytest.approx(os_, rel=1e-9)
+    # and the springs matter at these stiffnesses: every frequency falls, f1 by over 5 %
+    rigid = _frequencies({}, n_modes)
+    assert np.all(ek < rigid) and 1 - ek[0] / rigid[0] > 0.05
+
+
+def test_stiffening_springs_recover_the_rigid_model_at_first_order():
+    rigid = _frequencies({}, 4)
+    scales = np.array([1e2, 1e3, 1e4])
+    errors = np.array([rigid - _frequencies({key: s * v for key, v in SPRINGS.items()}, 4)
+                       for s in scales])
+    assert np.all(errors > 0)
+    order = -np.polyfit(np.log(scales), np.log(errors), 1)[0]            # per mode
+    np.testing.assert_allclose(order, 1.0, atol=0.05)
+    assert (errors[-1] / rigid).max() < 1e-3
+
+
+@pytest.mark.parametrize("key", KEYS)
+def test_each_spring_alone_softens_every_mode_and_more_when_softer(key):
+    rigid = _frequencies({}, 6)
+    stiff = _frequencies({key: SPRINGS[key]}, 6)
+    soft = _frequencies({key: SPRINGS[key] / 10}, 6)
+    assert np.all(soft < stiff) and np.all(stiff <= rigid * (1 + 1e-12))
+
+
+@pytest.mark.parametrize("value, expected", [
+    (-1e8, "expected"), (0, "expected"), ("stiff", "expected"),
+])
+def test_a_bad_stiffness_is_refused_in_one_line(value, expected):
+    case = case_at_pose(0.0, 0.02, "hermite3", 4)
+    settings = {**case.settings, "model": {"joint_stiffness": {"clamp_rotation": value}}}
+    with pytest.raises(ConfigError) as err:
+        elastokin.build_case(settings)
+    message = str(err.value)
+    assert "\n" not in message and "clamp_rotation" in message and expected in message
+
+
+def test_an_unknown_joint_is_refused_in_one_line():
+    case = case_at_pose(0.0, 0.02, "hermite3", 4)
+    settings = {**case.settings, "model": {"joint_stiffness": {"universal_rotation": 1e5}}}
+    with pytest.raises(ConfigError) as err:
+        elastokin.build_case(settings)
+    assert "\n" not in str(err.value) and "universal_rotation" in str(err.value)
