@@ -133,3 +133,20 @@ def test_an_unknown_joint_is_refused_in_one_line():
     with pytest.raises(ConfigError) as err:
         elastokin.build_case(settings)
     assert "\n" not in str(err.value) and "universal_rotation" in str(err.value)
+
+
+@pytest.mark.parametrize("element", ["hermite3", "hermite5"])
+@pytest.mark.parametrize("springs", [{}, SPRINGS, {"clamp_rotation": 3e5},
+                                     {"clamp_translation": 2e8, "spherical_translation": 1e8}])
+def test_the_resource_estimate_counts_the_model_dof(springs, element):
+    # the DOF that the limits (limits.max_memory_gib, max_hours) are estimated from are the
+    # DOF the solver builds: 171 for the rigid reference mesh (docs/model.md §5.1), 216 with
+    # every joint compliant
+    from elastokin.model.config import estimate_resources, model_dof
+
+    case = _case(springs, element)
+    asm = elastokin_at_pose(case)[0]
+    assert model_dof(case.settings) == (asm.n_dof, asm.link.n_dof)
+    if springs:
+        assert estimate_resources(case.settings, 100)[0] > estimate_resources(
+            _case({}, element).settings, 100)[0]

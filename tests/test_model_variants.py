@@ -22,8 +22,11 @@ def test_model_variant_table_of_a_short_case():
                                ["trajectory.duration=0.02", "modal.n_instants=3"])
     table = model_variants(settings)
     assert list(table["variant"]) == ["default", "geometric_stiffness", "default_hermite3",
-                                      "shear_deformation"]
-    assert list(table["reference"]) == ["default", "default", "default", "default_hermite3"]
+                                      "shear_deformation", "joint_stiffness"]
+    assert list(table["reference"]) == ["default", "default", "default", "default_hermite3",
+                                        "default"]
+    assert table["setting"].iloc[0] == "" and table["setting"].iloc[3] == (
+        "model.shear_deformation = true; discretization.element = hermite3")
     today = simulate(build_case(settings))
     default = table.iloc[0]
     assert default["f1_min_hz"] == today.natural_frequency[:, 0].min()
@@ -40,6 +43,12 @@ def test_model_variant_table_of_a_short_case():
     shear = table.iloc[3]
     assert -0.03 < shear["f1_min_change"] < -1e-4
     assert 0 < abs(shear["peak_stress_change"]) < 0.03
+    # compliant joints: springs in place of rigid constraints only soften (Courant–Fischer); at
+    # the assumed stiffnesses the clamp rotation alone takes 27 % off f1 at the home pose
+    # (tests/test_joints.py), so f1 falls by more than 10 % and less than the 2/3 lost by f2
+    joints = table.iloc[4]
+    assert -0.67 < joints["f1_min_change"] < -0.10
+    assert joints["peak_displacement_change"] > 0
     rows = model_variants_context(table)
     assert [r["variant"] for r in rows][:2] == ["default", "geometric_stiffness"]
     assert rows[0]["f1_change"] == "+0.00e+00" and rows[1]["description"]

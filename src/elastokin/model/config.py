@@ -202,19 +202,48 @@ def _check_plausible(settings: dict, mechanism: Mechanism) -> None:
                 "(torsion frequencies depend on it)"), stacklevel=3)
 
 
+def model_dof(settings: dict) -> tuple[int, int]:
+    """(system DOF, link-vector entries) of a case's model, from its configuration alone:
+    6 + n_l × the free DOF of a link (docs/model.md §5.1, §4.7)."""
+    disc = settings["discretization"]
+    joints = (settings.get("model") or {}).get("joint_stiffness") or {}
+    compliant = {key: joints.get(key) is not None
+                 for key in ("clamp_translation", "clamp_rotation", "spherical_translation")}
+    hermite5 = disc["element"] == "hermite5"
+    per_node = 9 if hermite5 else 6
+    n_e = disc["elements_per_link"]
+    n_link = (n_e + 1) * per_node + 3 * compliant["spherical_translation"]
+    # fixed: the clamp's 6 (a compliant clamp frees its own), the 3 tied to the platform (the
+    # joint node's if the spherical joint is compliant, freeing the tip's), hermite5's 3
+    # curvatures at the tip
+    fixed = (6 - 3 * compliant["clamp_translation"] - 3 * compliant["clamp_rotation"] + 3
+             + (3 if hermite5 else 0))
+    n_l = len(settings["mechanism"]["limbs"])
+    return 6 + n_l * (n_link - fixed), n_link
+
+
 def estimate_resources(settings: dict, n_steps: int) -> tuple[float, float]:
     """(bytes, seconds) that a case is expected to need: its histories (steps × DOF), the
     scale vectors and the stress stations, and a time per step measured on the reference case
-    (20 µs a step for 171 DOF, growing with the DOF)."""
+    (20 µs a step for 171 DOF, growing with the DOF), with what the model options add: the
+    DOF of compliant joints, the static states and element forces of the geometric stiffness,
+    the weighted terms of shear-deformable links (measured: about 3 times the time a step)."""
     disc = settings["discretization"]
+    model = settings.get("model") or {}
     per_node = 9 if disc["element"] == "hermite5" else 6
     n_l = len(settings["mechanism"]["limbs"])
-    n_link = (disc["elements_per_link"] + 1) * per_node
-    n_dof = 6 + n_l * (n_link - per_node)
-    n_st = disc["elements_per_link"] * disc["stations_per_element"] + 1
+    n_e = disc["elements_per_link"]
+    n_dof, n_link = model_dof(settings)
+    n_st = n_e * disc["stations_per_element"] + 1
     n_t = n_steps + 1
-    memory = 8.0 * n_t * (3 * n_dof + n_l * (2 * n_link + 10 * n_st + 60))
-    seconds = n_t * 25e-6 * max(n_dof / 171, 1.0)
+    per_instant = 3 * n_dof + n_l * (2 * n_link + 10 * n_st + 60)
+    if model.get("geometric_stiffness"):
+        per_instant += n_dof + n_l * (n_e + 2 * per_node)
+    if model.get("shear_deformation"):
+        per_instant += n_l * 2 * 6 * 3 + n_l * 4 * 6 * 2 * n_link // per_node
+    memory = 8.0 * n_t * per_instant
+    seconds = n_t * 25e-6 * max(n_dof / 171, 1.0) * (3.0 if model.get("shear_deformation")
+                                                       else 1.0)
     return memory, seconds
 
 

@@ -20,8 +20,14 @@ import pandas as pd
 from ..model.config import build_case
 from .case import simulate
 
+#: Joint springs of an ordinary rod guide and ball joint (assumed; docs/model.md §4.7), N/m,
+#: N·m/rad, N/m: against a reference link's EA/L ≈ 9e8 N/m and 3EI/L ≈ 2.6e5 N·m/rad.
+ORDINARY_JOINTS: dict[str, float] = {"clamp_translation": 2e8, "clamp_rotation": 3e5,
+                                     "spherical_translation": 1e8}
+
 #: The model options of the table: case key under ``model`` → value that switches it on.
-MODEL_OPTIONS: dict[str, object] = {"geometric_stiffness": True, "shear_deformation": True}
+MODEL_OPTIONS: dict[str, object] = {"geometric_stiffness": True, "shear_deformation": True,
+                                    "joint_stiffness": ORDINARY_JOINTS}
 
 #: Options that need other case keys (an element that has the option): those overrides, and
 #: the name of the row of the default model with them, against which the option is measured.
@@ -37,6 +43,22 @@ def _headline(result) -> dict[str, float]:
                                                     axis=-1).max()),
         "peak_stress_pa": float(result.equivalent_stress.max()),
     }
+
+
+def _setting(variant: dict) -> str:
+    """The case keys that make a variant, as one line: ``model.joint_stiffness = {...}``."""
+    def text(v) -> str:
+        if isinstance(v, dict):
+            return "{" + ", ".join(f"{k}: {text(x)}" for k, x in v.items()) + "}"
+        if isinstance(v, bool):
+            return str(v).lower()
+        return f"{v:g}" if isinstance(v, float) else str(v)
+
+    keys = {f"model.{k}": v for k, v in (variant.get("model") or {}).items()}
+    element = variant.get("discretization", {}).get("element")
+    if element != "hermite5":
+        keys["discretization.element"] = element
+    return "; ".join(f"{k} = {text(v)}" for k, v in keys.items())
 
 
 def model_variants(settings: dict, options: dict[str, object] | None = None) -> pd.DataFrame:
@@ -55,7 +77,8 @@ def model_variants(settings: dict, options: dict[str, object] | None = None) -> 
     pandas.DataFrame
         One row per variant (``variant`` = "default", the option's name, or the default model
         with the keys an option needs, :data:`REQUIRES`): ``reference`` the row its changes
-        are measured against, ``f1_min_hz`` (Hz), ``peak_displacement_m`` (m),
+        are measured against, ``setting`` the case keys that make the variant (one line),
+        ``f1_min_hz`` (Hz), ``peak_displacement_m`` (m),
         ``peak_stress_pa`` (Pa), their relative changes against the reference (``*_change``,
         dimensionless) and ``seconds`` (wall-clock time of the run, the solver's compiled code
         already loaded).
@@ -79,7 +102,8 @@ def model_variants(settings: dict, options: dict[str, object] | None = None) -> 
             variant["model"] = {name: value}
         start = time.perf_counter()
         result = simulate(build_case(variant))
-        rows.append({"variant": name, "reference": reference, **_headline(result),
+        rows.append({"variant": name, "reference": reference,
+                     "setting": _setting(variant), **_headline(result),
                      "seconds": time.perf_counter() - start})
     table = pd.DataFrame(rows)
     first = table.set_index("variant")

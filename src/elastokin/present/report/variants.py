@@ -17,6 +17,9 @@ DESCRIPTIONS = {
     "default_hermite3": "the paper's model with the 12-DOF hermite3 element",
     "shear_deformation": "Timoshenko links: shear strain and rotary inertia of bending, "
                          "hermite3 (docs/model.md §4.6); change against default_hermite3",
+    "joint_stiffness": "compliant joints: springs at the clamp (N/m, N·m/rad) and at the "
+                       "spherical joint (N/m) of an ordinary rod guide and ball joint, assumed "
+                       "(docs/model.md §4.7)",
 }
 
 
@@ -31,6 +34,7 @@ def model_variants_context(table) -> list[dict] | None:
         rows.append({
             "variant": r["variant"],
             "description": DESCRIPTIONS.get(r["variant"], ""),
+            "setting": r.get("setting") if isinstance(r.get("setting"), str) else "",
             "reference": (r.get("reference") if isinstance(r.get("reference"), str)
                           and r.get("reference") else "—"),
             "f1": f"{r['f1_min_hz']:.6g} Hz",
