@@ -230,3 +230,30 @@ def test_report_chapter_shows_every_table(opensees, convergence, tmp_path):
     assert len(chapter["opensees"]["transient"]) == 4
     assert chapter["balances"]["rows"][0]["first"] == "1.00e-04"
     assert validation_context(None) is None
+
+
+@pytest.mark.filterwarnings("ignore::elastokin.errors.ConfigWarning")
+def test_the_equation_tolerance_follows_the_newmark_amplification_of_round_off():
+    # truth: backward stability of the Cholesky solve (Higham, Accuracy and Stability of
+    # Numerical Algorithms, §10.1): its residual is ε times the effective matrix's terms, and
+    # a₀ M u outweighs the stiffness of the slowest mode by κ_N = 1/(β Δt² ω₁²). The paper's
+    # literal 2 mm links (f₁ ≈ 0.6 Hz, κ_N ≈ 3e6) exceed the fixed floor of 1e-10 by round-off
+    # alone (measured 3.5e-9 = 5.8 ε κ_N); the 20 mm reference stays on the floor.
+    import elastokin
+    from elastokin.solve.dataset import to_dataset
+
+    eps = np.finfo(float).eps
+    for radius, slender in ((0.002, True), (0.02, False)):
+        case = elastokin.load_case("config/reference.yaml", [
+            "trajectory.duration=0.2", f"section.radius={radius}", "modal.n_instants=3"])
+        ds = to_dataset(case, elastokin.simulate(case))
+        row = cv.balance_summary([ds], ["x"]).isel(case=0)
+        residual, kappa = float(row["max_equation_residual"]), float(row["newmark_amplification"])
+        assert 1.0 < residual / (eps * kappa) < 100.0
+        assert str(row["equation_verdict"].values) == "pass"
+        assert (residual > cv.EQUATION_TOLERANCE) == slender
+        assert (float(row["equation_tolerance"]) > cv.EQUATION_TOLERANCE) == slender
+        # an unbalanced equation is still caught: a residual of 1e-4 fails at any κ_N here
+        bad = ds.copy()
+        bad["equation_residual"] = bad["equation_residual"] * 0 + 1e-4
+        assert str(cv.balance_summary([bad], ["x"])["equation_verdict"].values[0]) == "fail"

@@ -22,7 +22,32 @@ from ..solve.convergence import asymptotic_order, mesh_study, time_step_study
 ENERGY_TOLERANCE = 1e-5
 """Relative energy residual max_t |ΔE − W| / largest energy term (measured ~6e-8 at 0.2 ms)."""
 EQUATION_TOLERANCE = 1e-10
-"""Relative residual of the equations of motion, steps ≥ 1 (measured ~1e-12)."""
+"""Relative residual of the equations of motion, steps ≥ 1 (measured ~1e-12): the tolerance of
+a well-conditioned case, the floor of :func:`equation_tolerance`."""
+EQUATION_ROUND_OFF = 1000.0
+"""The equation residual's tolerance in units of ε κ_N (:func:`newmark_amplification`):
+measured 8–15 ε κ_N over the 128 cases of the Sobol sample, so 1000 leaves a margin of 60."""
+
+
+def newmark_amplification(time_step: float, beta: float, lowest_frequency_hz: float) -> float:
+    """κ_N = 1/(β Δt² ω₁²), dimensionless: how much the mass term a₀ M = M/(β Δt²) of Newmark's
+    effective matrix outweighs the stiffness of the slowest mode, ω₁ = 2π f₁.
+
+    The banded Cholesky solve is backward stable: its residual is ε times the effective
+    matrix's terms, a₀ M u among them. In the equation of motion those terms cancel to M ü,
+    so its residual relative to its largest term (≈ K u in a slow response) is ε κ_N times
+    a small factor. Slender links (f₁ below 1 Hz with the paper's literal 2 mm radius) make
+    κ_N ≈ 1e7, and a residual of 1e-8 is then round-off, not an unbalanced equation.
+    """
+    return 1.0 / (beta * time_step**2 * (2 * math.pi * lowest_frequency_hz) ** 2)
+
+
+def equation_tolerance(amplification: float) -> float:
+    """The tolerance of a case's equation residual: max(:data:`EQUATION_TOLERANCE`,
+    :data:`EQUATION_ROUND_OFF` ε κ_N); the floor where κ_N is unknown (NaN)."""
+    if not math.isfinite(amplification):
+        return EQUATION_TOLERANCE
+    return max(EQUATION_TOLERANCE, EQUATION_ROUND_OFF * float(np.finfo(float).eps) * amplification)
 
 DEFAULTS = {
     "element_counts": [1, 2, 4, 8, 16, 32, 64],
@@ -160,6 +185,17 @@ def time_step_convergence(settings: dict, time_steps=DEFAULTS["time_steps"],
 
 # ---- 4: balances ------------------------------------------------------------------------------
 
+def _amplification(ds: xr.Dataset, time_step: float) -> float:
+    """κ_N of a case dataset from its configuration (β) and its lowest first frequency (NaN
+    when the dataset has neither)."""
+    if "natural_frequency" not in ds or "configuration" not in ds.attrs:
+        return NAN
+    import yaml
+
+    beta = yaml.safe_load(ds.attrs["configuration"])["integration"]["beta"]
+    return newmark_amplification(time_step, beta, float(ds["natural_frequency"][..., 0].min()))
+
+
 def balance_summary(datasets, names=None) -> xr.Dataset:
     """The energy balance and equation residuals of case datasets (paths or Datasets).
 
@@ -167,7 +203,8 @@ def balance_summary(datasets, names=None) -> xr.Dataset:
     largest energy term); the equation residual is the maximum over steps ≥ 1: the first step
     is the quasi-static start (u_0 = K⁻¹Q and its rates from differences of the quasi-static
     solution, not ü_0 = M⁻¹(Q − C u̇_0 − K u_0)), which is by construction not an equilibrium of
-    the dynamic equation; its residual is reported separately.
+    the dynamic equation; its residual is reported separately. The equation residual's
+    tolerance is per case, :func:`equation_tolerance` of its :func:`newmark_amplification`.
     """
     rows = []
     for k, item in enumerate(datasets):
@@ -189,6 +226,8 @@ def balance_summary(datasets, names=None) -> xr.Dataset:
                 "time_step": float(ds["time"].values[1] - ds["time"].values[0]),
                 "n_steps": int(ds.sizes["time"] - 1),
             })
+        row["newmark_amplification"] = _amplification(ds, row["time_step"])
+        row["equation_tolerance"] = equation_tolerance(row["newmark_amplification"])
         rows.append(row)
     meta = {
         "relative_energy_residual": (
@@ -199,6 +238,10 @@ def balance_summary(datasets, names=None) -> xr.Dataset:
             "1", "equation residual at the quasi-static start (step 0), not checked"),
         "time_step": ("s", "time step"),
         "n_steps": ("1", "number of steps"),
+        "newmark_amplification": (
+            "1", "Newmark amplification of round-off 1/(beta dt^2 omega_1^2), lowest f1"),
+        "equation_tolerance": (
+            "1", "tolerance of the equation residual, max(floor, 1000 eps amplification)"),
     }
     data = {name: ("case", np.asarray([r[name] for r in rows]),
                    {"units": meta[name][0], "long_name": meta[name][1]}) for name in meta}
@@ -207,7 +250,8 @@ def balance_summary(datasets, names=None) -> xr.Dataset:
     data["energy_verdict"] = ("case", np.where(energy < ENERGY_TOLERANCE, "pass", "fail"),
                               {"units": "1", "long_name": "relative energy residual < "
                                                           "energy_tolerance"})
-    data["equation_verdict"] = ("case", np.where(equation < EQUATION_TOLERANCE, "pass", "fail"),
+    tolerance = data["equation_tolerance"][1]
+    data["equation_verdict"] = ("case", np.where(equation < tolerance, "pass", "fail"),
                                 {"units": "1", "long_name": "max equation residual < "
                                                             "equation_tolerance"})
     return xr.Dataset(data, coords={"case": ("case", [r["case"] for r in rows],
@@ -216,4 +260,5 @@ def balance_summary(datasets, names=None) -> xr.Dataset:
                           "energy balance and equation residuals of the cases",
                           "energy balances of the cases"),
                              "energy_tolerance": ENERGY_TOLERANCE,
-                             "equation_tolerance": EQUATION_TOLERANCE})
+                             "equation_tolerance": EQUATION_TOLERANCE,
+                             "equation_round_off": EQUATION_ROUND_OFF})

@@ -155,6 +155,9 @@ def balance_tables(ds) -> dict:
              "n_steps": int(ds["n_steps"].sel(case=c)),
              "energy": _sci(ds["relative_energy_residual"].sel(case=c)),
              "equation": _sci(ds["max_equation_residual"].sel(case=c)),
+             "equation_tolerance": (_sci(ds["equation_tolerance"].sel(case=c))
+                                    if "equation_tolerance" in ds else
+                                    f"{ds.attrs['equation_tolerance']:.0e}"),
              "first": _sci(ds["first_step_equation_residual"].sel(case=c)),
              "energy_verdict": str(ds["energy_verdict"].sel(case=c).values),
              "equation_verdict": str(ds["equation_verdict"].sel(case=c).values)}
@@ -162,6 +165,7 @@ def balance_tables(ds) -> dict:
     verdicts = [r["energy_verdict"] for r in rows] + [r["equation_verdict"] for r in rows]
     return {"rows": rows, "energy_tolerance": f"{ds.attrs['energy_tolerance']:.0e}",
             "equation_tolerance": f"{ds.attrs['equation_tolerance']:.0e}",
+            "equation_round_off": f"{ds.attrs.get('equation_round_off', 1000.0):g}",
             "energy_max": _sci(ds["relative_energy_residual"].max()),
             "equation_max": _sci(ds["max_equation_residual"].max()),
             "counts": _verdicts(verdicts)}
