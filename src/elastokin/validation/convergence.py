@@ -26,7 +26,7 @@ EQUATION_TOLERANCE = 1e-10
 a well-conditioned case, the floor of :func:`equation_tolerance`."""
 EQUATION_ROUND_OFF = 1000.0
 """The equation residual's tolerance in units of ε κ_N (:func:`newmark_amplification`):
-measured 8–15 ε κ_N over the 128 cases of the Sobol sample, so 1000 leaves a margin of 60."""
+measured 3–15 ε κ_N over the 276 cases of the default study, so 1000 leaves a margin of 60."""
 
 
 def newmark_amplification(time_step: float, beta: float, lowest_frequency_hz: float) -> float:
