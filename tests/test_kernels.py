@@ -268,3 +268,29 @@ def test_sparse_modal_analysis_refuses_a_mass_that_is_not_positive_definite():
     bad.band[0, 50, 0] = -1.0
     with pytest.raises(SingularConfigurationError, match="mass matrix is not positive definite"):
         natural_frequencies(K, bad, 3)
+
+
+@pytest.mark.parametrize("overrides", [(), ("discretization.element=hermite3",
+                                            "model.shear_deformation=true"), JOINTS])
+def test_strains_in_blocks_equal_the_recovery_rows_applied_to_scaled_link_vectors(overrides):
+    # the definition (docs/model.md §4.5): ε_s = Σ_i R_si ζ_i L_e^(d_i − order), each link
+    # vector scaled entry by entry; the grouped-power product and the blocks of instants must
+    # give it to round-off
+    from elastokin.fe import elements
+    from elastokin.fe.assembly import STRAIN_ORDERS
+
+    _, asm = reference_assembler(list(overrides), 30)
+    rng = np.random.default_rng(3)
+    steps = np.arange(31)
+    q = rng.normal(size=(31, asm.n_dof)) * 1e-5
+    zeta = asm.link_dofs(q, steps)
+    d = asm.link.tiled(np.asarray(elements.layout(asm.link.kind).derivative_order, float))
+    Le = asm.structure.element_length[steps][..., None]
+    blocked = asm.strains(q, steps, block=7)
+    whole = asm.strains(q, steps)
+    for quantity, order in STRAIN_ORDERS.items():
+        np.testing.assert_allclose(blocked[quantity], whole[quantity], rtol=0, atol=0)
+        if asm.link.shear is None or quantity in ("axial_strain", "twist_rate"):
+            ref = (zeta * Le ** (d - order)) @ asm.link.recovery[quantity].T
+            np.testing.assert_allclose(whole[quantity], ref, rtol=1e-12,
+                                       atol=1e-14 * np.abs(ref).max())

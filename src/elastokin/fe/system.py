@@ -100,6 +100,7 @@ class SystemAssembler:
         self._is_geometric = np.zeros(self._tables.powers.size)
         self.axial_force = None
         self._shear_roots = None
+        self._recovery_blocks: dict = {}
         if link.shear is not None:
             self._add_shear()
         if axial_force is not None:
@@ -387,7 +388,9 @@ class SystemAssembler:
         n_l = self.structure.element_length.shape[1]
         zeta = np.zeros((len(k), n_l, self.link.n_dof))
         zeta[:, :, self.link.free] = q[:, 6:].reshape(len(k), n_l, -1)
-        zeta[:, :, self.link.tip] = (self.structure.transfer[k] @ q[:, None, :6, None])[..., 0]
+        # einsum, not a stack of (3, 6) @ (6, 1) matmuls: those took 5–50 times longer, erratically
+        zeta[:, :, self.link.tip] = np.einsum("tlai,ti->tla", self.structure.transfer[k],
+                                              q[:, :6])
         return zeta
 
     def link_end_forces(self, q: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
@@ -404,26 +407,65 @@ class SystemAssembler:
         tip = np.einsum("kab,kb->ka", frames, residual[:, self.link.spherical])
         return clamp, tip
 
-    def strains(self, q: np.ndarray, k: np.ndarray) -> dict[str, np.ndarray]:
-        """u′, v″, w″, φ′ at the stress stations: arrays (len(k), n_l, n_stations), SI units."""
+    def _recovered(self, quantity: str, zeta: np.ndarray, Le: np.ndarray,
+                   order: int) -> np.ndarray:
+        """Σ_i R_si ζ_i L_e^(d_i − order) at the stations (..., n_s) of link vectors zeta
+        (..., N) with element lengths Le (...,), R the recovery matrix of ``quantity`` (a
+        strain, or "shear " + a curvature: the shear part of a Timoshenko curvature).
+
+        The derivative orders d_i take two or three values, so the rows are split by the power
+        of L_e they need and applied in one product, then weighted by a few powers per link:
+        no power or scaling of the (long) link vectors themselves."""
+        key = (quantity, order)
+        if key not in self._recovery_blocks:
+            R = (self.link.shear.recovery[quantity.split(" ", 1)[1]]
+                 if quantity.startswith("shear ") else self.link.recovery[quantity])
+            lay = elements.layout(self.link.kind)
+            exponent = self.link.tiled(np.asarray(lay.derivative_order)) - order
+            powers = np.unique(exponent[np.any(R != 0, axis=0)])
+            blocks = np.concatenate([np.where(exponent == p, R, 0.0) for p in powers])
+            self._recovery_blocks[key] = (powers.astype(float), blocks)
+        powers, blocks = self._recovery_blocks[key]
+        if blocks.shape[1] <= _DENSE_PRODUCT_LIMIT:
+            Y = zeta @ blocks.T
+        else:
+            import scipy.sparse
+
+            A = scipy.sparse.csr_array(blocks)
+            Y = (A @ zeta.reshape(-1, zeta.shape[-1]).T).T.reshape(*zeta.shape[:-1], -1)
+        Y = Y.reshape(*zeta.shape[:-1], powers.size, -1)
+        return np.einsum("...p,...ps->...s", Le[..., None] ** powers, Y)
+
+    def strains(self, q: np.ndarray, k: np.ndarray, block: int = 2048
+                ) -> dict[str, np.ndarray]:
+        """u′, v″, w″, φ′ at the stress stations: arrays (len(k), n_l, n_stations), SI units.
+
+        Computed ``block`` instants at a time, so that the link vectors of a long path are
+        never all in memory (fresh memory is slow to touch, and a 30,000-step path's link
+        vectors are 54 MB)."""
+        k = np.asarray(k)
+        if len(k) > block:
+            out = {}
+            for i in range(0, len(k), block):
+                part = self.strains(q[i:i + block], k[i:i + block], block)
+                for quantity, values in part.items():
+                    if quantity not in out:
+                        out[quantity] = np.empty((len(k), *values.shape[1:]))
+                    out[quantity][i:i + block] = values
+            return out
         zeta = self.link_dofs(q, k)
-        lay = elements.layout(self.link.kind)
-        d = self.link.tiled(np.asarray(lay.derivative_order, float))
-        Le = self.structure.element_length[k][..., None]
-        out = {}
-        for quantity, order in STRAIN_ORDERS.items():
-            scaled = zeta * Le ** (d - order)
-            out[quantity] = self._through(quantity, scaled)
+        Le = self.structure.element_length[k]
+        out = {quantity: self._recovered(quantity, zeta, Le, order)
+               for quantity, order in STRAIN_ORDERS.items()}
         if self.link.shear is not None:
             # Timoshenko curvature θ′ = v″_EB / (1 + Φ) + Φ/(1 + Φ) (θ_b − θ_a)/L_e
             from .timoshenko import shear_parameter
 
             phi = shear_parameter(self.link.props, self.link.shear.kappa,
                                   self.structure.element_length[k])
-            scaled = zeta * Le ** (d - 2)
             for quantity, field in (("curvature_v", "bending_v"), ("curvature_w", "bending_w")):
-                R = self.link.shear.recovery[quantity]
-                out[quantity] = (out[quantity] + phi[field][..., None] * (scaled @ R.T)) \
+                shear = self._recovered("shear " + quantity, zeta, Le, 2)
+                out[quantity] = (out[quantity] + phi[field][..., None] * shear) \
                     / (1.0 + phi[field][..., None])
         return out
 

@@ -233,11 +233,13 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
                  sh_K_band, sh_root_m, sh_root_s, sh_plane, joint_band):
     """The per-instant terms of the energy balance in one pass over the history.
 
-    Returns ``terms`` (n_t, 6): kinetic ½ u̇ᵀMu̇, strain ½ uᵀKu, the dissipated work of the step
+    Returns ``terms`` (n_t, 7): kinetic ½ u̇ᵀMu̇, strain ½ uᵀKu, the dissipated work of the step
     that ends at the instant, ½ (u_k − u_{k−1})ᵀ (C_{k−1} u̇_{k−1} + C_k u̇_k), the energy of the
     previous state under this instant's matrices, ½ u̇_{k−1}ᵀ M_k u̇_{k−1} + ½ u_{k−1}ᵀ K_k u_{k−1},
     the energy of this state under the previous instant's matrices, and the relative residual
-    |M ü + C u̇ + K u − Q| / max(|M ü|, |C u̇|, |K u|, |Q|) of the equations of motion.
+    |M ü + C u̇ + K u − Q| / max(|M ü|, |C u̇|, |K u|, |Q|) of the equations of motion, and
+    the work of the loads over the step that ends at the instant, ½ (u_k − u_{k−1})ᵀ (Q_{k−1} +
+    Q_k) (the trapezoidal rule of :func:`elastokin.solve.newmark.energy_balance`).
 
     K is K_e + K_G when ``axial`` (n_t, n_l, n_e) holds element forces (shape (0, 0, 0): no
     geometric stiffness); the damping C = a M + b K_e is of the elastic stiffness. The shear
@@ -261,7 +263,7 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
     KV = np.empty(n)
     CV = np.empty(n)
     tmp = np.empty(n)
-    terms = np.zeros((n_t, 6))
+    terms = np.zeros((n_t, 7))
     norms = np.empty(4)
     for k in range(n_t):
         T = transfer[k]
@@ -302,9 +304,12 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
         terms[k, 1] = 0.5 * _dot(U[k], KU)
         # dissipation: this instant's C u̇ enters the steps on either side of it
         if k > 0:
+            work = 0.0
             for i in range(n):
                 tmp[i] = U[k, i] - U[k - 1, i]
+                work += tmp[i] * (loads[k - 1, i] + loads[k, i])
             terms[k, 2] += 0.5 * _dot(tmp, CV)
+            terms[k, 6] = 0.5 * work
         if k + 1 < n_t:
             for i in range(n):
                 tmp[i] = U[k + 1, i] - U[k, i]
@@ -432,9 +437,7 @@ def energy_balance_trajectory(asm: SystemAssembler, history: NewmarkResult, load
                          arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass,
                          arr.shear_root_stiffness, arr.shear_plane, arr.joint_band)
     kinetic, strain = terms[:, 0], terms[:, 1]
-    dU = np.diff(U, axis=0)
-    external = np.concatenate([[0.0], np.cumsum(np.einsum("ti,ti->t", dU,
-                                                          (loads[1:] + loads[:-1]) / 2))])
+    external = np.cumsum(terms[:, 6])
     dissipated = np.cumsum(terms[:, 2])
     energy = kinetic + strain
     step_work = 0.5 * ((terms[:, 3] - np.concatenate([[energy[0]], energy[:-1]]))
