@@ -24,6 +24,8 @@ Two solvers of the same scaled, inverted pencil:
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 import scipy.linalg
 
@@ -96,9 +98,28 @@ class _MassNotPositiveDefinite(Exception):
     """Raised by the sparse solver, whose Lanczos vectors are M-orthonormal (M must be PD)."""
 
 
+@cache
+def _blas_threads():
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
+
+
 def _largest_mu_dense(K, M, d, n_modes, vectors=True):
     """The n_modes largest μ of (M̃ − μ K̃) y = 0, descending, and their y (None unless
-    ``vectors``); dense LAPACK (``sygvx``), the scaled copies overwritten in place."""
+    ``vectors``); dense LAPACK (``sygvx``), the scaled copies overwritten in place.
+
+    On one BLAS thread up to :data:`DENSE_LIMIT` DOF: a second thread makes ``eigh`` of the
+    reference model's 171 DOF three times slower (measured 1.7 ms against 5.0 ms; from about
+    400 DOF two threads pay)."""
+    n = K.shape[0]
+    if n <= DENSE_LIMIT:
+        with _blas_threads().limit(limits=1, user_api="blas"):
+            return _largest_mu_dense_here(K, M, d, n_modes, vectors)
+    return _largest_mu_dense_here(K, M, d, n_modes, vectors)
+
+
+def _largest_mu_dense_here(K, M, d, n_modes, vectors):
     n = K.shape[0]
     K_s, M_s = d[:, None] * K * d, d[:, None] * M * d
     subset = [n - n_modes, n - 1]
