@@ -54,6 +54,8 @@ def test_a_changed_value_changes_one_chunk():
     ({"chunk_size": 2.0}, "execution.chunk_size: expected integer, got 2.0"),
     ({"store": "some"}, "execution.store: expected one of 'full', 'indicators', got 'some'"),
     ({"chunks": 3}, "execution: unknown key 'chunks'"),
+    ({"sweep_histories_max_cases": -1},
+     "execution.sweep_histories_max_cases: expected a number >= 0, got -1"),
 ])
 def test_bad_execution_settings_are_refused(execution, message):
     with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")):
@@ -88,6 +90,23 @@ def test_indicators_only_give_the_same_table_as_the_full_histories(chunk):
     assert reduced.attrs["store"] == "indicators" and "time" not in reduced.dims
     for name, da in reduced.data_vars.items():
         assert da.attrs.get("units") and da.attrs.get("long_name"), name
+
+
+def test_a_sweep_beyond_its_histories_limit_keeps_the_same_indicators(chunk):
+    # the same truth as above: a sweep of more than execution.sweep_histories_max_cases cases
+    # reduces its full case datasets to their indicators before combining them
+    study, names, full, _ = chunk
+    sweep = study.sweep("grid")
+    paths = [full[names.index(c)] for c in sweep.cases]
+    kept = combine_sweep(paths, sweep, histories_max_cases=len(paths))
+    reduced = combine_sweep(paths, sweep, histories_max_cases=len(paths) - 1)
+    assert "time" in kept.dims and "time" not in reduced.dims
+    assert "natural_frequency" in reduced and "modal_time" in reduced.dims
+    a, b = (indicator_table(ds, "grid").sort_values(["case", "quantity", "statistic", "limb"])
+            .reset_index(drop=True) for ds in (kept, reduced))
+    pd.testing.assert_frame_equal(a.drop(columns="value"), b.drop(columns="value"))
+    np.testing.assert_allclose(b["value"], a["value"], rtol=1e-12, atol=0)
+    assert study.execution["sweep_histories_max_cases"] == 25        # the schema's default
 
 
 def test_balances_read_the_same_from_indicators_only(chunk):

@@ -14,6 +14,7 @@ rule sweep:
     threads: 1
     params:
         sweep=lambda wildcards: STUDY.sweep(wildcards.sweep).as_dict(),
+        histories_max_cases=STUDY.execution["sweep_histories_max_cases"],
         source=SOURCE["study"],
     script:
         "../scripts/sweep.py"

@@ -12,7 +12,7 @@ smk = snakemake  # noqa: F821 (injected by Snakemake)
 
 with logged(smk.log[0]):
     sweep = Sweep.from_dict(smk.params.sweep)
-    ds = combine_sweep(list(smk.input), sweep)
+    ds = combine_sweep(list(smk.input), sweep, smk.params.histories_max_cases)
     write_dataset(ds, smk.output.dataset)
     print(f"sweep {sweep.name!r}: {len(sweep.cases)} cases, dims {dict(ds.sizes)}")
     table = indicator_table(ds, sweep.name)

@@ -3,9 +3,11 @@ histories or their indicators only."""
 
 from __future__ import annotations
 
-DEFAULT_EXECUTION = {"chunk_size": 16, "store": "full"}
+DEFAULT_EXECUTION = {"chunk_size": 16, "store": "full", "sweep_histories_max_cases": 25}
 """How the cases run: ``chunk_size`` cases a job, ``store`` ``full`` histories or
-``indicators`` only (the schema's defaults)."""
+``indicators`` only, and ``sweep_histories_max_cases``: the largest sweep whose dataset keeps
+its cases' histories (a 100-case sweep of full histories is 400 MB, and combining and
+compressing it took 20 s; the schema's defaults)."""
 
 
 def execution_settings(spec: dict | None) -> dict:

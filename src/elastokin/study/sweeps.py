@@ -18,7 +18,7 @@ from .indicators import case_indicators
 from .spec import BASE, CASE_PROPERTIES, Parameter, Sweep
 
 
-def combine_sweep(datasets, sweep: Sweep):
+def combine_sweep(datasets, sweep: Sweep, histories_max_cases: int | None = None):
     """Concatenate the case datasets of ``sweep`` (in the order of ``sweep.cases``; datasets or
     paths) along its parameters.
 
@@ -28,9 +28,14 @@ def combine_sweep(datasets, sweep: Sweep):
     coordinates along the same dimensions. No MultiIndex, so the result writes to netCDF. The
     global attributes are those the cases share, with the sweep's own ``title``, ``history``
     and ``created`` (:func:`elastokin.io.netcdf.global_attributes`) and its description.
+
+    A sweep of more than ``histories_max_cases`` cases (None: no limit) keeps the cases'
+    indicators and modal histories only, as a study that stores indicators does
+    (:func:`elastokin.study.indicators.case_indicators`); its case datasets keep the rest.
     """
     datasets = [read_dataset(d) if isinstance(d, (str, Path)) else d for d in datasets]
-    if any(ds.attrs.get("store") == "indicators" for ds in datasets):
+    too_many = histories_max_cases is not None and len(datasets) > histories_max_cases
+    if too_many or any(ds.attrs.get("store") == "indicators" for ds in datasets):
         # a study that stores indicators only: the base case's histories are reduced alike
         datasets = [ds if ds.attrs.get("store") == "indicators" else case_indicators(ds)
                     for ds in datasets]
@@ -49,6 +54,9 @@ def combine_sweep(datasets, sweep: Sweep):
                                  f"sweep {sweep.name!r} of {len(datasets)} cases combined"),
              "sweep": sweep.name, "sweep_description": sweep.description,
              "sweep_mode": sweep.mode, "sweep_parameters": json.dumps(sweep.keys),
+             "sweep_histories": (f"in the case datasets only (more than {histories_max_cases} "
+                                 "cases: indicators and modal histories here)" if too_many
+                                 else "as the case datasets store them"),
              "base_case": BASE}
     if not sweep.parameters:
         out = prepared[0].copy()

@@ -111,6 +111,15 @@ properties:
           studies; the base case always keeps its histories)
         enum: [full, indicators]
         default: full
+      sweep_histories_max_cases:
+        description: >
+          a sweep dataset keeps its cases' histories along the path up to this many cases;
+          a larger sweep keeps their indicators and first frequencies along the path only
+          (its case datasets still keep their histories, as store says). The paper's figures
+          draw histories of sweeps of at most 9 cases
+        type: integer
+        minimum: 0
+        default: 25
   sensitivity:
     type: object
     additionalProperties: false
