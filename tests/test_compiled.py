@@ -32,8 +32,8 @@ def _system(overrides):
 
 
 # energy_rtol: the tolerance of the energies against the largest kinetic + strain energy. The
-# parametric work sums differences of quadratic forms of nearly equal states; a joint spring's
-# quadratic form ½ k ζ² is ~10 times the total energy while its difference is small
+# parametric work sums differences of quadratic forms of nearly equal states; the spherical
+# spring's form k (ζ_tip² + ζ_joint² − 2 ζ_tip ζ_joint) cancels large terms to a small energy
 # (measured: 1.7e-12 with the springs below against 1.7e-13 rigid), so its round-off is larger.
 @pytest.mark.parametrize("overrides, damped, energy_rtol", [
     ((), True, 1e-12),
@@ -43,6 +43,7 @@ def _system(overrides):
       "integration.gamma=0.6"), True, 1e-12),
     (JOINTS, True, 1e-11),
     (("discretization.element=hermite3", "model.shear_deformation=true", *JOINTS), True, 1e-11),
+    (("model.geometric_stiffness=true", *JOINTS), True, 1e-11),
 ])
 def test_compiled_trajectory_equals_the_step_by_step_path(overrides, damped, energy_rtol):
     case, asm, n_steps, loads = _system(overrides)

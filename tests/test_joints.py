@@ -72,20 +72,26 @@ def test_platform_stiffness_is_the_links_and_joints_in_series(springs, element):
     np.testing.assert_allclose(condensed, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
 
 
-def test_link_forces_still_balance_the_platform_weight():
-    # Newton for the platform: the springs' forces on it carry its weight
-    case = _case(SPRINGS)
+@pytest.mark.parametrize("element", ["hermite3", "hermite5"])
+def test_link_forces_still_balance_the_weights(element):
+    # Newton for the platform: the spherical springs' forces on it carry its weight; for the
+    # whole structure: the clamp springs carry the platform and the exposed links
+    case = _case(SPRINGS, element)
     asm, _, _, _, q = elastokin_at_pose(case)
-    _, tip = asm.link_end_forces(q, 0)
+    clamp, tip = asm.link_end_forces(q, 0)
     m, g = case.mechanism.platform.mass, case.mechanism.gravity
-    np.testing.assert_allclose(-tip.sum(axis=0) + m * g, 0, atol=1e-9 * m * np.linalg.norm(g))
+    weight = m * np.linalg.norm(g)
+    np.testing.assert_allclose(-tip.sum(axis=0) + m * g, 0, atol=1e-9 * weight)
+    L = asm.structure.element_length[0] * asm.link.n_elements
+    links = case.mechanism.link_material.density * case.mechanism.section.area * L.sum()
+    np.testing.assert_allclose(clamp.sum(axis=0) + (m + links) * g, 0, atol=1e-9 * weight)
 
 
 def test_frequencies_equal_opensees_zero_length_springs():
     opensees = pytest.importorskip("elastokin.validation.opensees_joints")
     from elastokin.validation.opensees_model import pose_structure, single_threaded_blas
 
-    n_modes = 8
+    n_modes = 60                 # past the links' torsion modes: the twist part of k_cr counts
     case = _case(SPRINGS)
     ek = _frequencies(SPRINGS, n_modes)
     with single_threaded_blas():
@@ -94,6 +100,10 @@ def test_frequencies_equal_opensees_zero_length_springs():
     # and the springs matter at these stiffnesses: every frequency falls, f1 by over 5 %
     rigid = _frequencies({}, n_modes)
     assert np.all(ek < rigid) and 1 - ek[0] / rigid[0] > 0.05
+    # a torsion mode of a link (no coupling to the platform: the spherical joint carries no
+    # torque) falls by the clamp's twist spring alone, so it is among the compared modes
+    twist = _frequencies({"clamp_rotation": SPRINGS["clamp_rotation"]}, n_modes)
+    assert np.sum(np.abs(twist / rigid - 1) > 1e-3) > 10
 
 
 def test_stiffening_springs_recover_the_rigid_model_at_first_order():
@@ -125,6 +135,14 @@ def test_a_bad_stiffness_is_refused_in_one_line(value, expected):
         elastokin.build_case(settings)
     message = str(err.value)
     assert "\n" not in message and "clamp_rotation" in message and expected in message
+
+
+def test_a_spherical_spring_stiffer_than_the_links_is_warned_of():
+    # past 1e3 EA/L the spring's round-off exceeds the equation tolerance (docs/model.md §4.7)
+    from elastokin.errors import ConfigWarning
+
+    with pytest.warns(ConfigWarning, match="spherical_translation: 1e\\+12 N/m is over 1000 times"):
+        _case({"spherical_translation": 1e12})
 
 
 def test_an_unknown_joint_is_refused_in_one_line():

@@ -131,7 +131,8 @@ JOINTS = ("model.joint_stiffness.clamp_translation=1e8", "model.joint_stiffness.
           "model.joint_stiffness.spherical_translation=2e8")
 
 
-@pytest.mark.parametrize("joints", [(), JOINTS], ids=["rigid", "compliant joints"])
+@pytest.mark.parametrize("joints", [(), JOINTS, JOINTS[1:2], JOINTS[2:]],
+                         ids=["rigid", "compliant joints", "clamp rotation", "spherical"])
 @pytest.mark.parametrize("element", ["hermite5", "hermite3"])
 def test_combined_matrices_and_products_equal_the_assembled_ones(element, joints):
     # the power-stack assembly (one product per step) and the products kernel against the

@@ -248,7 +248,8 @@ class SystemAssembler:
 
     def banded_matrices(self, k: int) -> tuple[BandedArrow, BandedArrow]:
         """(M_q, K_q) at instant k with banded bodies (for the banded solver and the sparse
-        modal analysis); the same matrices as :meth:`matrices`."""
+        modal analysis); the matrices of :meth:`matrices`, and with axial forces K_q includes
+        the geometric stiffness K_G, which :meth:`matrices` leaves out."""
         return self.combined(k, 1.0, 0.0), self.combined(k, 0.0, 1.0)
 
     def _through(self, which: str, X: np.ndarray) -> np.ndarray:

@@ -178,6 +178,12 @@ DEFAULT_LIMITS = {"max_memory_gib": 6.0, "max_hours": 6.0}
 """What one case may use before it is refused (``limits`` in the configuration overrides)."""
 
 
+#: A spherical joint spring stiffer than this many times a link's axial stiffness (at its
+#: longest exposed length) is warned of: measured on the reference path, 1e11 N/m (290 EA/L)
+#: keeps the equation residual at 2.3e-11, 1e12 N/m (2900 EA/L) gives 3.1e-10.
+STIFF_SPRING = 1e3
+
+
 def _check_plausible(settings: dict, mechanism: Mechanism) -> None:
     """Refuse what cannot be meant, warn on what is unusual (after the schema's checks)."""
     mech = settings["mechanism"]
@@ -191,6 +197,15 @@ def _check_plausible(settings: dict, mechanism: Mechanism) -> None:
         raise ConfigError(f"section.radius: expected at most a tenth of mechanism.link_length = "
                           f"{link / SLENDERNESS:.4g} m (a slender link, in metres), got "
                           f"{radius!r}")
+    spherical = ((settings.get("model") or {}).get("joint_stiffness") or {}).get(
+        "spherical_translation")
+    axial = mechanism.link_material.youngs_modulus * mechanism.section.area / exposed
+    if spherical is not None and spherical > STIFF_SPRING * axial:
+        warnings.warn(ConfigWarning(
+            f"model.joint_stiffness.spherical_translation: {spherical:.3g} N/m is over "
+            f"{STIFF_SPRING:g} times a link's axial stiffness EA/L = {axial:.3g} N/m: the "
+            "spring's opposing terms cancel to round-off of ε k/(EA/L) in the equations of "
+            "motion (docs/model.md §4.7); leave it out (null) for a rigid joint"), stacklevel=3)
     for role, material in (("links", mechanism.link_material),
                            ("platform", mechanism.platform.material)):
         E, G, nu = material.youngs_modulus, material.shear_modulus, material.poisson_ratio
