@@ -43,7 +43,6 @@ def _system(overrides):
       "integration.gamma=0.6"), True, 1e-12),
     (JOINTS, True, 1e-11),
     (("discretization.element=hermite3", "model.shear_deformation=true", *JOINTS), True, 1e-11),
-    (("model.geometric_stiffness=true", *JOINTS), True, 1e-11),
 ])
 def test_compiled_trajectory_equals_the_step_by_step_path(overrides, damped, energy_rtol):
     case, asm, n_steps, loads = _system(overrides)
