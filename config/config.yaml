@@ -150,7 +150,7 @@ readings:
     description: the elastic state starts from rest instead of the static deflection under gravity
     overrides: {integration.initial_state: rest}
   literal_2mm_links:
-    description: the paper's literal 2 mm link radius (the study reads it as 20 mm); far outside a linear model's range (sag of tenths of a metre), shown for completeness. Its cases fail the equation-residual check of the validation chapter (3e-9 to 2e-7 against 1e-10), round-off amplified by the 10^4 times softer bending of the links, while their energy balance holds to 2e-6
+    description: the paper's literal 2 mm link radius (the study reads it as 20 mm); far outside a linear model's range (sag of tenths of a metre), shown for completeness. Its equation residuals (3e-9 to 2e-7) are round-off of the Newmark solve amplified by 1/(beta dt^2 omega_1^2) ~ 1e7 with f1 below 1 Hz, within their tolerance (validation chapter), and their energy balance holds to 2e-6
     overrides: {section.radius: 0.002}
     sweeps:
       link_radius:
