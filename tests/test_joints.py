@@ -126,7 +126,9 @@ def test_each_spring_alone_softens_every_mode_and_more_when_softer(key):
 
 
 @pytest.mark.parametrize("value, expected", [
-    (-1e8, "expected"), (0, "expected"), ("stiff", "expected"),
+    (-1e8, "expected a number > 0, got -1"), (0, "expected a number > 0, got 0"),
+    ("stiff", "expected a number or null, got 'stiff'"), (float("nan"), "expected a finite"),
+    (float("inf"), "expected a finite"),
 ])
 def test_a_bad_stiffness_is_refused_in_one_line(value, expected):
     case = case_at_pose(0.0, 0.02, "hermite3", 4)

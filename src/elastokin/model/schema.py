@@ -33,6 +33,9 @@ def _describe(error: jsonschema.ValidationError) -> str:
     if rule == "enum":
         return f"{key}: expected one of {', '.join(map(repr, expected))}, got {shown}"
     if rule == "type":
+        if isinstance(expected, list):          # ["number", "null"]: "a number or null"
+            names = [("a " if t in ("number", "integer", "string") else "") + t for t in expected]
+            expected = " or ".join(names)
         return f"{key}: expected {expected}, got {shown}"
     if rule in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"):
         relation = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=",

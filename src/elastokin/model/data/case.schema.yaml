@@ -202,17 +202,14 @@ properties:
           rigid joint (the default: every joint rigid)
         properties:
           clamp_translation:
-            description: translational spring at the cylinder exit, N/m
-            oneOf:
-              - {type: "null"}
-              - {type: number, exclusiveMinimum: 0}
+            description: translational spring at the cylinder exit, N/m; null is a rigid joint
+            type: [number, "null"]
+            exclusiveMinimum: 0
           clamp_rotation:
-            description: rotational spring (twist and bending) at the cylinder exit, N m/rad
-            oneOf:
-              - {type: "null"}
-              - {type: number, exclusiveMinimum: 0}
+            description: rotational spring (twist and bending) at the cylinder exit, N m/rad; null is a rigid joint
+            type: [number, "null"]
+            exclusiveMinimum: 0
           spherical_translation:
-            description: translational spring at the spherical joint, N/m
-            oneOf:
-              - {type: "null"}
-              - {type: number, exclusiveMinimum: 0}
+            description: translational spring at the spherical joint, N/m; null is a rigid joint
+            type: [number, "null"]
+            exclusiveMinimum: 0
