@@ -8,6 +8,8 @@ twist rate φ'), as reference rows times a length scaling of the nodal DOF: the 
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .elements import (
@@ -127,3 +129,40 @@ def station_deflection(assembler, q: np.ndarray, k: np.ndarray) -> np.ndarray:
     scaled = zeta * assembler.structure.element_length[k][..., None] ** assembler.link.tiled(d)
     local = np.einsum("csn,kln->klsc", station_rows(assembler), scaled)
     return np.einsum("klab,klsb->klsa", assembler.structure.frames[k], local)
+
+
+@lru_cache(maxsize=64)
+def _power_blocks(link, quantity: str, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """The recovery rows of ``quantity`` split by the power of L_e they need: (powers (P,),
+    blocks (P n_s, N)), block p the rows on the DOF whose d_i − order is powers[p]."""
+    R = (link.shear.recovery[quantity.split(" ", 1)[1]] if quantity.startswith("shear ")
+         else link.recovery[quantity])
+    exponent = link.tiled(np.asarray(layout(link.kind).derivative_order)) - order
+    powers = np.unique(exponent[np.any(R != 0, axis=0)])
+    blocks = np.concatenate([np.where(exponent == p, R, 0.0) for p in powers])
+    return powers.astype(float), blocks
+
+
+def recovered(link, quantity: str, zeta: np.ndarray, Le: np.ndarray, order: int,
+              dense_limit: int) -> np.ndarray:
+    """Σ_i R_si ζ_i L_e^(d_i − order) at the stations (..., n_s) of link vectors zeta (..., N)
+    with element lengths Le (...,), m, R the recovery matrix of ``quantity`` of ``link`` (a
+    :class:`~elastokin.fe.assembly.LinkModel`): a strain, or "shear " + a curvature, the shear
+    part of a Timoshenko curvature.
+
+    The derivative orders d_i take two or three values, so the rows are split by the power of
+    L_e they need and applied in one product, then weighted by a few powers per link: no
+    power or scaling of the (long) link vectors themselves. Dense BLAS up to ``dense_limit``
+    link DOF, a sparse product above.
+    """
+    powers, blocks = _power_blocks(link, quantity, order)
+    if blocks.shape[1] <= dense_limit:
+        Y = zeta @ blocks.T
+    else:
+        import scipy.sparse
+
+        A = scipy.sparse.csr_array(blocks)
+        Y = (A @ zeta.reshape(-1, zeta.shape[-1]).T).T.reshape(*zeta.shape[:-1], -1)
+    Y = Y.reshape(*zeta.shape[:-1], powers.size, -1)
+    return np.einsum("...p,...ps->...s", Le[..., None] ** powers, Y)
+

@@ -18,6 +18,7 @@ import numpy as np
 from . import elements, geometric
 from .arrow import ArrowMatrix, BandedArrow
 from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory
+from .recovery import recovered
 
 #: Link vectors up to this size are multiplied by the dense reference matrices in the products
 #: batched over all instants, longer ones by their sparse form.
@@ -100,7 +101,6 @@ class SystemAssembler:
         self._is_geometric = np.zeros(self._tables.powers.size)
         self.axial_force = None
         self._shear_roots = None
-        self._recovery_blocks: dict = {}
         if link.shear is not None:
             self._add_shear()
         if axial_force is not None:
@@ -408,35 +408,6 @@ class SystemAssembler:
         tip = np.einsum("kab,kb->ka", frames, residual[:, self.link.spherical])
         return clamp, tip
 
-    def _recovered(self, quantity: str, zeta: np.ndarray, Le: np.ndarray,
-                   order: int) -> np.ndarray:
-        """Σ_i R_si ζ_i L_e^(d_i − order) at the stations (..., n_s) of link vectors zeta
-        (..., N) with element lengths Le (...,), R the recovery matrix of ``quantity`` (a
-        strain, or "shear " + a curvature: the shear part of a Timoshenko curvature).
-
-        The derivative orders d_i take two or three values, so the rows are split by the power
-        of L_e they need and applied in one product, then weighted by a few powers per link:
-        no power or scaling of the (long) link vectors themselves."""
-        key = (quantity, order)
-        if key not in self._recovery_blocks:
-            R = (self.link.shear.recovery[quantity.split(" ", 1)[1]]
-                 if quantity.startswith("shear ") else self.link.recovery[quantity])
-            lay = elements.layout(self.link.kind)
-            exponent = self.link.tiled(np.asarray(lay.derivative_order)) - order
-            powers = np.unique(exponent[np.any(R != 0, axis=0)])
-            blocks = np.concatenate([np.where(exponent == p, R, 0.0) for p in powers])
-            self._recovery_blocks[key] = (powers.astype(float), blocks)
-        powers, blocks = self._recovery_blocks[key]
-        if blocks.shape[1] <= _DENSE_PRODUCT_LIMIT:
-            Y = zeta @ blocks.T
-        else:
-            import scipy.sparse
-
-            A = scipy.sparse.csr_array(blocks)
-            Y = (A @ zeta.reshape(-1, zeta.shape[-1]).T).T.reshape(*zeta.shape[:-1], -1)
-        Y = Y.reshape(*zeta.shape[:-1], powers.size, -1)
-        return np.einsum("...p,...ps->...s", Le[..., None] ** powers, Y)
-
     def strains(self, q: np.ndarray, k: np.ndarray, block: int = 2048
                 ) -> dict[str, np.ndarray]:
         """u′, v″, w″, φ′ at the stress stations: arrays (len(k), n_l, n_stations), SI units.
@@ -456,7 +427,8 @@ class SystemAssembler:
             return out
         zeta = self.link_dofs(q, k)
         Le = self.structure.element_length[k]
-        out = {quantity: self._recovered(quantity, zeta, Le, order)
+        out = {quantity: recovered(self.link, quantity, zeta, Le, order,
+                                   _DENSE_PRODUCT_LIMIT)
                for quantity, order in STRAIN_ORDERS.items()}
         if self.link.shear is not None:
             # Timoshenko curvature θ′ = v″_EB / (1 + Φ) + Φ/(1 + Φ) (θ_b − θ_a)/L_e
@@ -465,7 +437,8 @@ class SystemAssembler:
             phi = shear_parameter(self.link.props, self.link.shear.kappa,
                                   self.structure.element_length[k])
             for quantity, field in (("curvature_v", "bending_v"), ("curvature_w", "bending_w")):
-                shear = self._recovered("shear " + quantity, zeta, Le, 2)
+                shear = recovered(self.link, "shear " + quantity, zeta, Le, 2,
+                                  _DENSE_PRODUCT_LIMIT)
                 out[quantity] = (out[quantity] + phi[field][..., None] * shear) \
                     / (1.0 + phi[field][..., None])
         return out
