@@ -27,6 +27,21 @@ include: "workflow/rules/variants.smk"
 include: "workflow/rules/report.smk"
 
 
+onstart:
+    # load the solver's compiled kernels in this process first, compiling them if numba's
+    # cache is cold (after an install or a change of the solver's code, about 18 s): jobs that
+    # start together would otherwise each compile them (a first run of the default study took
+    # 303 s against 229 s)
+    from elastokin.solve.run import compile_kernels
+
+    seconds, _ = compile_kernels(STUDY.base_settings)
+    if seconds > 5:
+        print(
+            f"elastokin: solver kernels compiled in {seconds:.0f} s",
+            file=sys.stderr,
+        )
+
+
 rule all:
     default_target: True
     input:

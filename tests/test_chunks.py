@@ -136,3 +136,22 @@ def test_the_cache_keeps_finished_cases_when_one_case_fails(tmp_path):
               log=lines.append)
     assert all("from the cache" in line for line in lines) and len(lines) == 2
     assert [outputs[0].read_bytes(), outputs[2].read_bytes()] == computed
+
+
+def test_compiling_the_kernels_first_skips_what_a_base_case_cannot_shorten():
+    # the workflow's onstart loads the kernels from the study's base case cut to two steps; a
+    # quintic move longer than two steps cannot be cut, and is reported, not raised
+    from elastokin.model.settings import apply_overrides, read_settings
+    from elastokin.solve.run import compile_kernels
+
+    settings = read_settings(ROOT / "config" / "reference.yaml")
+    seconds, notes = compile_kernels(settings)
+    assert seconds >= 0 and notes == []
+    quintic = apply_overrides(settings, [
+        "trajectory.kind=quintic", "trajectory.quintic.move_duration=0.5",
+        "trajectory.quintic.start_position=[0.95, -0.15, 0.0]",
+        "trajectory.quintic.end_position=[0.9, -0.15, 0.0]",
+        "trajectory.quintic.start_orientation=[0.0, 0.0, 1.5707963267948966]",
+        "trajectory.quintic.end_orientation=[0.0, 0.0, 1.5707963267948966]"])
+    _, notes = compile_kernels(quintic)
+    assert len(notes) == 2 and all("move_duration" in n for n in notes)
