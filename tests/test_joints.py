@@ -52,8 +52,10 @@ def _frequencies(springs, n_modes=8, **kw):
 
 @pytest.mark.parametrize("element", ["hermite3", "hermite5"])
 @pytest.mark.parametrize("springs", [SPRINGS, {"clamp_rotation": 3e5},
-                                     {"spherical_translation": 1e8}],
-                         ids=["all", "clamp rotation", "spherical"])
+                                     {"spherical_translation": 1e8},
+                                     {"clamp_translation": {"axial": 5e7, "lateral": 2e8},
+                                      "clamp_rotation": 3e5}],
+                         ids=["all", "clamp rotation", "spherical", "axial and lateral"])
 def test_platform_stiffness_is_the_links_and_joints_in_series(springs, element):
     asm, _, K, _, _ = elastokin_at_pose(_case(springs, element))
     D = K.to_dense()
@@ -63,9 +65,12 @@ def test_platform_stiffness_is_the_links_and_joints_in_series(springs, element):
     L = asm.structure.element_length[0] * asm.link.n_elements            # (n_l,) exposed
     k = {key: springs.get(key) for key in KEYS}
     inv = lambda x: 0.0 if x is None else 1.0 / x                        # rigid: no compliance
-    joints = inv(k["clamp_translation"]) + inv(k["spherical_translation"])
-    axial = 1.0 / (joints + L / (props.E * props.A))
-    lateral = 1.0 / (joints + L**2 * inv(k["clamp_rotation"]) + L**3 / (3 * props.E * props.Iy))
+    clamp = k["clamp_translation"]
+    clamp = clamp if isinstance(clamp, dict) else {"axial": clamp, "lateral": clamp}
+    axial = 1.0 / (inv(clamp["axial"]) + inv(k["spherical_translation"])
+                   + L / (props.E * props.A))
+    lateral = 1.0 / (inv(clamp["lateral"]) + inv(k["spherical_translation"])
+                     + L**2 * inv(k["clamp_rotation"]) + L**3 / (3 * props.E * props.Iy))
     T = asm.structure.transfer[0]
     expected = sum(T[m].T @ np.diag([axial[m], lateral[m], lateral[m]]) @ T[m]
                    for m in range(len(L)))
@@ -137,6 +142,19 @@ def test_a_bad_stiffness_is_refused_in_one_line(value, expected):
         elastokin.build_case(settings)
     message = str(err.value)
     assert "\n" not in message and "clamp_rotation" in message and expected in message
+
+
+@pytest.mark.parametrize("value, expected", [
+    ({"axial": 1e8}, "clamp_translation: missing key 'lateral'"),
+    ({"axial": 1e8, "lateral": 1e8, "radial": 1e8}, "clamp_translation: unknown key 'radial'"),
+    ({"axial": -1.0, "lateral": 1e8}, "clamp_translation.axial: expected a number > 0"),
+])
+def test_a_bad_axial_and_lateral_clamp_is_refused_in_one_line(value, expected):
+    case = case_at_pose(0.0, 0.02, "hermite3", 4)
+    settings = {**case.settings, "model": {"joint_stiffness": {"clamp_translation": value}}}
+    with pytest.raises(ConfigError) as err:
+        elastokin.build_case(settings)
+    assert "\n" not in str(err.value) and expected in str(err.value)
 
 
 def test_a_spherical_spring_stiffer_than_the_links_is_warned_of():

@@ -6,8 +6,8 @@ little: here each constrained direction of a joint may instead be a spring (a ``
 element in OpenSees' terms),
 
 * the **clamp**: the link's node 0 displacement (u, v, w) tied to the cylinder's rod by a
-  translational spring k_ct (N/m) and its rotation (φ, θ_y, θ_z) by a rotational spring
-  k_cr (N·m/rad), both isotropic;
+  translational spring k_ct (N/m; one value, or an axial one along the link and a lateral one
+  across it) and its rotation (φ, θ_y, θ_z) by an isotropic rotational spring k_cr (N·m/rad);
 * the **spherical joint**: the displacement of the link's tip node tied to the platform point
   S_m by a translational spring k_st (N/m), isotropic. Its rotations stay free (it is still a
   spherical joint: no moment, no torque), so the link's end stays moment-free.
@@ -49,7 +49,8 @@ def joint_matrix(joints: JointStiffness, n_dof: int, displacement: np.ndarray,
     """
     K = np.zeros((n_dof, n_dof))
     if joints.clamp_translation is not None:
-        K[displacement, displacement] += joints.clamp_translation
+        axial, lateral = joints.clamp_axial_lateral          # u along the link; v, w across
+        K[displacement, displacement] += np.array([axial, lateral, lateral])
     if joints.clamp_rotation is not None:
         K[angle, angle] += joints.clamp_rotation
     if joints.spherical_translation is not None:

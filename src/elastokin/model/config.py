@@ -132,7 +132,11 @@ class Case:
 def _model_options(model: dict) -> ModelOptions:
     options = dict(model)
     if "joint_stiffness" in options:
-        options["joint_stiffness"] = JointStiffness(**options["joint_stiffness"])
+        joints = dict(options["joint_stiffness"])
+        if isinstance(joints.get("clamp_translation"), dict):
+            k = joints["clamp_translation"]
+            joints["clamp_translation"] = (float(k["axial"]), float(k["lateral"]))
+        options["joint_stiffness"] = JointStiffness(**joints)
     return ModelOptions(**options)
 
 

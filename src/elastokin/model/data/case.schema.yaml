@@ -202,9 +202,18 @@ properties:
           rigid joint (the default: every joint rigid)
         properties:
           clamp_translation:
-            description: translational spring at the cylinder exit, N/m; null is a rigid joint
-            type: [number, "null"]
-            exclusiveMinimum: 0
+            description: >
+              translational spring at the cylinder exit, N/m: one stiffness, or axial (along
+              the link) and lateral (across it); null is a rigid joint
+            oneOf:
+              - type: [number, "null"]
+                exclusiveMinimum: 0
+              - type: object
+                additionalProperties: false
+                required: [axial, lateral]
+                properties:
+                  axial: {type: number, exclusiveMinimum: 0}
+                  lateral: {type: number, exclusiveMinimum: 0}
           clamp_rotation:
             description: rotational spring (twist and bending) at the cylinder exit, N m/rad; null is a rigid joint
             type: [number, "null"]
