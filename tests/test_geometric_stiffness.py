@@ -35,9 +35,8 @@ from elastokin.fe.assembly import link_model
 from elastokin.fe.elements import BeamProperties, element_matrices, layout
 from elastokin.fe.geometric import geometric_matrix
 from elastokin.solve import case as solver
-from elastokin.solve.compiled import energy_balance_trajectory, integrate_trajectory
 from elastokin.solve.modal import natural_frequencies
-from elastokin.solve.newmark import Rayleigh, energy_balance, integrate
+from elastokin.solve.newmark import Rayleigh
 from elastokin.solve.prestress import static_axial_forces
 
 REFERENCE = "config/reference.yaml"
@@ -244,27 +243,14 @@ def _trajectory(overrides, gravity_scale):
 
 @pytest.mark.filterwarnings("ignore::elastokin.errors.ConfigWarning")
 @pytest.mark.parametrize("overrides", [(), ("discretization.element=hermite3",)])
-def test_compiled_trajectory_with_geometric_stiffness_equals_the_step_by_step_path(overrides):
+def test_compiled_trajectory_with_geometric_stiffness_equals_the_step_by_step_path(
+        overrides, compiled_vs_step_by_step):
     # truth: the step-by-step Newmark path and the vectorised energy balance (test_compiled.py),
     # here with K_G(t) in both; gravity × 300 so that K_G is not negligible
-    case, asm, n_steps = _trajectory(overrides, 300.0)
+    case, asm, _ = _trajectory(overrides, 300.0)
     assert asm.axial_force is not None and np.abs(asm.axial_force).max() > 1e4
-    loads, dt = asm.loads(), case.integration.time_step
-    damping = Rayleigh(3.0, 2e-5)
-    u0, v0, a0 = solver.quasi_static_start(case, asm.n_dof)
-    reference = integrate(lambda k: asm.step(k, damping, loads[k]), n_steps, dt, u0, v0,
-                          a0_initial=a0)
-    compiled = integrate_trajectory(asm, loads, dt, u0, v0, a0, damping=damping)
-    for name in ("displacement", "velocity", "acceleration"):
-        x, y = getattr(reference, name), getattr(compiled, name)
-        assert np.abs(x - y).max() <= 1e-12 * np.abs(x).max(), name
-    every = np.arange(n_steps + 1)
-    expected = energy_balance(reference, loads, lambda X: asm.product("M", X, every),
-                              lambda X: asm.product("K", X, every), damping)
-    got = energy_balance_trajectory(asm, reference, loads, damping)
-    scale = np.abs(expected.kinetic + expected.strain).max()
-    for name in ("kinetic", "strain", "parametric_work", "residual"):
-        assert np.abs(getattr(got, name) - getattr(expected, name)).max() <= 1e-12 * scale, name
+    _, _, got = compiled_vs_step_by_step(case, asm, Rayleigh(3.0, 2e-5))
+    scale = np.abs(got.kinetic + got.strain).max()
     # the equations of motion hold with K = K_e + K_G (round-off) after the start (whose
     # acceleration is the quasi-static state's, not the equation's), and the energy balances
     assert got.equation_residual[1:].max() < 1e-9

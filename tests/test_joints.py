@@ -190,14 +190,12 @@ def test_the_resource_estimate_counts_the_model_dof(springs, element):
             _case({}, element).settings, 100)[0]
 
 
-def test_joints_with_geometric_stiffness_integrate_alike_on_both_paths_and_balance():
-    # truth: the step-by-step Newmark path (KedStep) for the trajectory, to the last bit, and
-    # the work-energy theorem and the equations of motion for the compiled balance (the
-    # vectorised energy_balance takes the damping of K_e + K_G, the integrator of K_e only,
-    # so it is not the reference here)
+def test_joints_with_geometric_stiffness_integrate_alike_on_both_paths_and_balance(
+        compiled_vs_step_by_step):
+    # truth: the step-by-step Newmark path (KedStep) and the vectorised energy balance, as in
+    # tests/test_compiled.py, and the work-energy theorem and the equations of motion
     from elastokin.solve import case as solver
-    from elastokin.solve.compiled import energy_balance_trajectory, integrate_trajectory
-    from elastokin.solve.newmark import Rayleigh, integrate
+    from elastokin.solve.newmark import Rayleigh
 
     case = elastokin.load_case("config/reference.yaml", [
         "trajectory.duration=0.04", "model.geometric_stiffness=true",
@@ -207,15 +205,8 @@ def test_joints_with_geometric_stiffness_integrate_alike_on_both_paths_and_balan
     poses = solver.nominal_motion(case, time)
     asm = solver.build_assembler(case, poses, solver.limb_kinematics(case, poses)[0])
     assert asm.axial_force is not None and asm.link.joint is not None
-    loads, dt, damping = asm.loads(), case.integration.time_step, Rayleigh(3.0, 2e-5)
-    u0, v0, a0 = solver.quasi_static_start(case, asm.n_dof)
-    reference = integrate(lambda k: asm.step(k, damping, loads[k]), n, dt, u0, v0, a0_initial=a0)
-    compiled = integrate_trajectory(asm, loads, dt, u0, v0, a0, damping=damping)
-    for name in ("displacement", "velocity", "acceleration"):
-        x, y = getattr(reference, name), getattr(compiled, name)
-        assert np.abs(x - y).max() <= 1e-12 * np.abs(x).max(), name
-    balance = energy_balance_trajectory(asm, compiled, loads, damping)
+    # energies to 1e-11: the spherical spring's terms cancel (tests/test_compiled.py)
+    _, _, balance = compiled_vs_step_by_step(case, asm, Rayleigh(3.0, 2e-5), 1e-11)
     assert balance.equation_residual[1:].max() < 1e-10
     scale = np.abs(balance.kinetic + balance.strain).max()
     assert np.abs(balance.residual).max() < 1e-6 * scale
-

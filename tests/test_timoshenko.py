@@ -186,13 +186,13 @@ def test_robot_at_a_pose_matches_opensees_elastic_timoshenko_beam():
 
 
 @pytest.mark.filterwarnings("ignore::elastokin.errors.ConfigWarning")
-def test_compiled_trajectory_with_shear_deformation_equals_the_step_by_step_path():
+def test_compiled_trajectory_with_shear_deformation_equals_the_step_by_step_path(
+        compiled_vs_step_by_step):
     # truth: the step-by-step Newmark path (KedStep, Python products of each term) and the
     # vectorised energy balance, both with the Timoshenko terms; damped, so that the damping
     # products of the terms count too. Round-off tolerances, as tests/test_compiled.py
     from elastokin.solve import case as solver
-    from elastokin.solve.compiled import energy_balance_trajectory, integrate_trajectory
-    from elastokin.solve.newmark import Rayleigh, energy_balance, integrate
+    from elastokin.solve.newmark import Rayleigh
 
     settings = apply_overrides(
         read_settings("config/reference.yaml"),
@@ -204,23 +204,7 @@ def test_compiled_trajectory_with_shear_deformation_equals_the_step_by_step_path
     poses = solver.nominal_motion(case, time)
     asm = solver.build_assembler(case, poses, solver.limb_kinematics(case, poses)[0])
     assert asm.n_terms == 6
-    loads, dt = asm.loads(), case.integration.time_step
-    damping = Rayleigh(3.0, 2e-5)
-    u0, v0, a0 = solver.quasi_static_start(case, asm.n_dof)
-    reference = integrate(lambda k: asm.step(k, damping, loads[k]), n_steps, dt, u0, v0,
-                          a0_initial=a0)
-    compiled = integrate_trajectory(asm, loads, dt, u0, v0, a0, damping=damping)
-    # the two paths add the terms' products in the same order (the terms first, then the
-    # load), so they agree to round-off (measured: to the last bit)
-    for name in ("displacement", "velocity", "acceleration"):
-        x, y = getattr(reference, name), getattr(compiled, name)
-        assert np.abs(x - y).max() <= 1e-12 * np.abs(x).max(), name
-    every = np.arange(n_steps + 1)
-    expected = energy_balance(reference, loads, lambda X: asm.product("M", X, every),
-                              lambda X: asm.product("K", X, every), damping)
-    got = energy_balance_trajectory(asm, reference, loads, damping)
-    scale = np.abs(expected.kinetic + expected.strain).max()
-    for name in ("kinetic", "strain", "parametric_work", "residual"):
-        assert np.abs(getattr(got, name) - getattr(expected, name)).max() <= 1e-12 * scale, name
+    _, _, got = compiled_vs_step_by_step(case, asm, Rayleigh(3.0, 2e-5))
+    scale = np.abs(got.kinetic + got.strain).max()
     assert got.equation_residual[1:].max() < 1e-9
     assert np.abs(got.residual).max() < 1e-6 * scale
