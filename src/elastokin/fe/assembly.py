@@ -90,19 +90,14 @@ class LinkModel:
         """Entries of the link vector that belong to the link's nodes (the rest: joint node)."""
         return self.dofs_per_node * (self.n_elements + 1)
 
-    def tiled(self, per_node: np.ndarray, joint_value: float = 0.0) -> np.ndarray:
-        """A per-node-DOF array (..., dpn) repeated over the link's nodes, then
-        ``joint_value`` for the entries of the joint node: (..., N)."""
+    def tiled(self, per_node: np.ndarray) -> np.ndarray:
+        """A per-node-DOF array (..., dpn) repeated over the link's nodes, then 0 for the
+        entries of the joint node: (..., N)."""
         per_node = np.asarray(per_node)
         shape = (*per_node.shape[:-1], self.n_elements + 1, per_node.shape[-1])
         # the same as np.tile along the last axis, without its per-repeat copies
         out = np.broadcast_to(per_node[..., None, :], shape).reshape(*shape[:-2], -1)
-        extra = self.n_dof - self.n_node_dofs
-        if extra:
-            out = np.concatenate(
-                [out, np.full((*per_node.shape[:-1], extra), joint_value, dtype=out.dtype)],
-                axis=-1)
-        return out
+        return _padded(out, self.n_dof)
 
     @cached_property
     def tables(self) -> SolverTables:
@@ -218,8 +213,10 @@ def link_model(kind: str, n_elements: int, props: BeamProperties,
 
 
 def _padded(B: np.ndarray, N: int) -> np.ndarray:
-    """Rows on the link's node DOF (..., n) with zero columns for the joint node: (..., N)."""
-    return np.concatenate([B, np.zeros((*B.shape[:-1], N - B.shape[-1]))], axis=-1)
+    """Values on the link's node DOF (..., n) and zeros for the joint node: (..., N); B itself
+    without a joint node."""
+    extra = N - B.shape[-1]
+    return np.pad(B, [(0, 0)] * (B.ndim - 1) + [(0, extra)]) if extra else B
 
 
 def _read_only(a: np.ndarray) -> np.ndarray:
@@ -310,9 +307,8 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     # the field's slope d/dx onto the angle DOF: θ_z = v′, θ_y = −w′
     load[..., lay.index("theta_z")] = slope_local[..., None, 1]
     load[..., lay.index("theta_y")] = -slope_local[..., None, 2]
-    link_load = load.reshape(load.shape[0], load.shape[1], -1)
-    if link.n_dof > link.n_node_dofs:          # the joint node carries no mass: no load
-        link_load = np.pad(link_load, ((0, 0), (0, 0), (0, link.n_dof - link.n_node_dofs)))
+    # the joint node carries no mass: no load
+    link_load = _padded(load.reshape(load.shape[0], load.shape[1], -1), link.n_dof)
 
     platform = mechanism.platform
     R = poses.rotation

@@ -24,6 +24,7 @@ Two solvers of the same scaled, inverted pencil:
 
 from __future__ import annotations
 
+from contextlib import nullcontext
 from functools import cache
 
 import numpy as np
@@ -113,13 +114,13 @@ def _largest_mu_dense(K, M, d, n_modes, vectors=True):
     reference model's 171 DOF three times slower (measured 1.7 ms against 5.0 ms; from about
     400 DOF two threads pay)."""
     n = K.shape[0]
-    if n <= DENSE_LIMIT:
-        with _blas_threads().limit(limits=1, user_api="blas"):
-            return _largest_mu_dense_here(K, M, d, n_modes, vectors)
-    return _largest_mu_dense_here(K, M, d, n_modes, vectors)
+    threads = (_blas_threads().limit(limits=1, user_api="blas") if n <= DENSE_LIMIT
+               else nullcontext())
+    with threads:
+        return _largest_mu_eigh(K, M, d, n_modes, vectors)
 
 
-def _largest_mu_dense_here(K, M, d, n_modes, vectors):
+def _largest_mu_eigh(K, M, d, n_modes, vectors):
     n = K.shape[0]
     K_s, M_s = d[:, None] * K * d, d[:, None] * M * d
     subset = [n - n_modes, n - 1]
