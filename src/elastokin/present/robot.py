@@ -179,15 +179,21 @@ def mode_shape_figure(ds, modes=(1, 2, 3), k: int = 0, amplitude: float | None =
 def draw_mode_shapes(dataset, png, svg=None, modes=(1, 2, 3), dpi: int = 150):
     """Draw :func:`mode_shape_figure` of ``dataset`` (path or Dataset) at its first instant into
     ``png`` (and ``svg``); returns the paths written."""
-    import matplotlib.pyplot as plt
-
     ds = read_dataset(dataset) if isinstance(dataset, (str, os.PathLike)) else dataset
     modes = [m for m in modes if m in ds["mode"].values]
+    return _drawn(lambda: mode_shape_figure(ds, modes), "The robot and its lowest mode shapes",
+                  ds, png, svg, dpi)
+
+
+def _drawn(make_figure, title: str, ds, png, svg, dpi: int):
+    """The figure of ``make_figure()`` in the report's style, titled ``title (case)``, saved
+    to ``png`` (and ``svg``) and closed; returns the paths written."""
+    import matplotlib.pyplot as plt
+
     axes_style, context = style()
     with axes_style, context:
-        fig = mode_shape_figure(ds, modes)
-        fig.suptitle(f"The robot and its lowest mode shapes ({ds.attrs.get('case', '')})",
-                     fontsize="large")
+        fig = make_figure()
+        fig.suptitle(f"{title} ({ds.attrs.get('case', '')})", fontsize="large")
         paths = save(fig, png, svg, dpi)
     plt.close(fig)
     return paths
@@ -281,14 +287,6 @@ def deformed_figure(ds, instants=(0, -1), amplitude: float | None = None):
 def draw_deformed(dataset, png, svg=None, instants=(0, -1), dpi: int = 150):
     """Draw :func:`deformed_figure` of a case dataset (path or Dataset) into ``png`` (and
     ``svg``); returns the paths written."""
-    import matplotlib.pyplot as plt
-
     ds = read_dataset(dataset) if isinstance(dataset, (str, os.PathLike)) else dataset
-    axes_style, context = style()
-    with axes_style, context:
-        fig = deformed_figure(ds, instants)
-        fig.suptitle(f"The robot deformed along its path ({ds.attrs.get('case', '')})",
-                     fontsize="large")
-        paths = save(fig, png, svg, dpi)
-    plt.close(fig)
-    return paths
+    return _drawn(lambda: deformed_figure(ds, instants), "The robot deformed along its path",
+                  ds, png, svg, dpi)
