@@ -483,12 +483,18 @@ class KedStep:
                 tables.tip_position, asm._transfer[k], np.zeros((6, 6)), xm, xd, xk,
                 self.a, self.b)
         for band in tables.joint_band:
-            # the springs: no mass (t = 0), scale 1 (they do not depend on the element length)
-            shape = asm._s.shape[1:]
-            y = y + link_kernels.link_products(
-                np.zeros(shape), np.ones(shape), tables.order, tables.M_band, band,
-                tables.free_position, tables.tip_position, asm._transfer[k], np.zeros((6, 6)),
-                xm, xd, xk, self.a, self.b)
+            # the springs: stiffness only, scale 1 (they do not depend on the element length):
+            # b K_J x_damping + K_J x_stiffness, in the order of the compiled loop
+            def spring(x, band=band):
+                return link_kernels.link_product_along(
+                    np.ones((1, *asm._s.shape[1:])), tables.order, band, tables.free_position,
+                    tables.tip_position, asm._transfer[k][None], np.zeros((0, 6, 6)),
+                    x[None])[0]
+
+            if x_damping is not None and self.b != 0.0:
+                y = y + self.b * spring(xd)
+            if x_stiffness is not None:
+                y = y + spring(xk)
         if asm.axial_force is not None and x_stiffness is not None:
             y = y + asm.geometric_product(xk[None], np.array([k]))[0]
         return y

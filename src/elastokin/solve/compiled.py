@@ -42,16 +42,18 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
     stiffness and mass powers in K̂; ``c_mass`` the weight of M_q in K̂ (for the platform's
     mass). The shear terms of a Timoshenko link (``sh_*``, none for Euler-Bernoulli: shape
     (0, ...)) add their products with the scale vectors t_j = t √a_j (:func:`_term_scale`),
-    the springs of compliant joints (``joint_band``, none: shape (0, ...)) theirs with scale 1
-    and no mass. Returns (0, 0) or (the step, 1 + the pivot) where K̂ was not positive definite.
+    the springs of compliant joints (``joint_band``, none: shape (0, ...)) their damping
+    b K_J with scale 1. Returns (0, 0) or (the step, 1 + the pivot) where K̂ was not positive definite.
     """
     n = U.shape[1]
     zero = np.zeros(n)
     zero66 = np.zeros((6, 6))
     tj = np.empty(t.shape[1:])
     sj = np.empty(t.shape[1:])
-    no_mass = np.zeros(t.shape[1:])
     unit = np.ones(t.shape[1:])
+    zj = np.empty(t.shape[2])
+    yj = np.empty(t.shape[2])
+    spring = np.empty(U.shape[1])
     n_l, P = length_powers.shape[1], length_powers.shape[2]
     weights = np.empty((n_l, P))
     xm = np.empty(n)
@@ -80,9 +82,12 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
             _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
             y += link_products(tj, sj, order, sh_M_band[j], sh_K_band[j], free, tip,
                                transfer[k], zero66, xm, xd, zero, ray_a, ray_b)
-        for j in range(joint_band.shape[0]):
-            y += link_products(no_mass, unit, order, M_band, joint_band[j], free, tip,
-                               transfer[k], zero66, xm, xd, zero, ray_a, ray_b)
+        for j in range(joint_band.shape[0] if ray_b != 0.0 else 0):
+            # the springs: stiffness only and constant (scale 1), so in the right-hand side
+            # only as the damping b K_J of the velocity terms: one band product
+            _product(unit, order, joint_band[j], free, tip, transfer[k], xd, zj, yj, spring)
+            for i in range(n):
+                y[i] += ray_b * spring[i]
         rhs = loads[k] + y
         x, status = arrow_factor_solve(head, coupling, band, rhs)
         if status:
