@@ -131,6 +131,25 @@ def station_deflection(assembler, q: np.ndarray, k: np.ndarray) -> np.ndarray:
     return np.einsum("klab,klsb->klsa", assembler.structure.frames[k], local)
 
 
+def rows_applied(X: np.ndarray, rows: np.ndarray, sparse, dense_limit: int) -> np.ndarray:
+    """The matrix ``rows`` (R, N) applied over the last axis of X (..., N): (..., R). Dense
+    BLAS up to ``dense_limit`` columns (faster up to N ≈ 200, measured), above it the sparse
+    form that ``sparse()`` returns (linear in N; cached by the caller)."""
+    if rows.shape[1] <= dense_limit:
+        return X @ rows.T
+    A = sparse()
+    flat = X.reshape(-1, X.shape[-1])
+    return (A @ flat.T).T.reshape(*X.shape[:-1], A.shape[0])
+
+
+@lru_cache(maxsize=64)
+def _sparse_blocks(link, quantity: str, order: int):
+    """:func:`_power_blocks` as a ``scipy.sparse`` array (for long links)."""
+    import scipy.sparse
+
+    return scipy.sparse.csr_array(_power_blocks(link, quantity, order)[1])
+
+
 @lru_cache(maxsize=64)
 def _power_blocks(link, quantity: str, order: int) -> tuple[np.ndarray, np.ndarray]:
     """The recovery rows of ``quantity`` split by the power of L_e they need: (powers (P,),
@@ -152,17 +171,11 @@ def recovered(link, quantity: str, zeta: np.ndarray, Le: np.ndarray, order: int,
 
     The derivative orders d_i take two or three values, so the rows are split by the power of
     L_e they need and applied in one product, then weighted by a few powers per link: no
-    power or scaling of the (long) link vectors themselves. Dense BLAS up to ``dense_limit``
-    link DOF, a sparse product above.
+    power or scaling of the (long) link vectors themselves (:func:`rows_applied` up to
+    ``dense_limit`` link DOF).
     """
     powers, blocks = _power_blocks(link, quantity, order)
-    if blocks.shape[1] <= dense_limit:
-        Y = zeta @ blocks.T
-    else:
-        import scipy.sparse
-
-        A = scipy.sparse.csr_array(blocks)
-        Y = (A @ zeta.reshape(-1, zeta.shape[-1]).T).T.reshape(*zeta.shape[:-1], -1)
+    Y = rows_applied(zeta, blocks, lambda: _sparse_blocks(link, quantity, order), dense_limit)
     Y = Y.reshape(*zeta.shape[:-1], powers.size, -1)
     return np.einsum("...p,...ps->...s", Le[..., None] ** powers, Y)
 

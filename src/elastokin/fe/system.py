@@ -18,7 +18,7 @@ import numpy as np
 from . import elements, geometric
 from .arrow import ArrowMatrix, BandedArrow
 from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory
-from .recovery import recovered
+from .recovery import recovered, rows_applied
 
 #: Link vectors up to this size are multiplied by the dense reference matrices in the products
 #: batched over all instants, longer ones by their sparse form.
@@ -258,12 +258,9 @@ class SystemAssembler:
         (faster up to N ≈ 200, measured), its sparse form (:attr:`LinkModel.sparse`, linear in
         N) for longer ones."""
         link = self.link
-        if link.n_dof <= _DENSE_PRODUCT_LIMIT:
-            A = {"M": link.M_hat, "K": link.K_hat}.get(which)
-            return X @ (link.recovery[which] if A is None else A).T
-        A = link.sparse[which]
-        flat = X.reshape(-1, X.shape[-1])
-        return (A @ flat.T).T.reshape(*X.shape[:-1], A.shape[0])
+        A = {"M": link.M_hat, "K": link.K_hat}.get(which)
+        return rows_applied(X, link.recovery[which] if A is None else A,
+                            lambda: link.sparse[which], _DENSE_PRODUCT_LIMIT)
 
     def loads(self) -> np.ndarray:
         """Q_q at every instant, (n_t, n_dof), batched (see :meth:`load`)."""
