@@ -8,6 +8,7 @@ $defs:
     minItems: 3
     maxItems: 3
   positive: {type: number, exclusiveMinimum: 0}
+  spring: {type: [number, "null"], exclusiveMinimum: 0}       # null: a rigid joint
   material:
     type: object
     additionalProperties: false
@@ -206,19 +207,16 @@ properties:
               translational spring at the cylinder exit, N/m: one stiffness, or axial (along
               the link) and lateral (across it); null is a rigid joint
             oneOf:
-              - type: [number, "null"]
-                exclusiveMinimum: 0
+              - {$ref: "#/$defs/spring"}
               - type: object
                 additionalProperties: false
                 required: [axial, lateral]
                 properties:
-                  axial: {type: number, exclusiveMinimum: 0}
-                  lateral: {type: number, exclusiveMinimum: 0}
+                  axial: {$ref: "#/$defs/positive"}
+                  lateral: {$ref: "#/$defs/positive"}
           clamp_rotation:
+            $ref: "#/$defs/spring"
             description: rotational spring (twist and bending) at the cylinder exit, N m/rad; null is a rigid joint
-            type: [number, "null"]
-            exclusiveMinimum: 0
           spherical_translation:
+            $ref: "#/$defs/spring"
             description: translational spring at the spherical joint, N/m; null is a rigid joint
-            type: [number, "null"]
-            exclusiveMinimum: 0
