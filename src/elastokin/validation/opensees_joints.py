@@ -51,6 +51,7 @@ from __future__ import annotations
 import numpy as np
 
 from .opensees_model import OpenSeesRobot, import_opensees
+from .opensees_static import linear_static
 
 __all__ = ["compliant_robot_frequencies", "spring_cantilever_tip_deflection"]
 
@@ -227,13 +228,7 @@ def spring_cantilever_tip_deflection(E: float, radius: float, length: float, loa
     ops.load(n_elements + 1, 0.0, load, 0.0, 0.0, 0.0, 0.0)
     ops.constraints("Plain")        # only single-point constraints here
     ops.numberer("RCM")
-    ops.system("FullGeneral")
-    ops.test("NormDispIncr", 1e-12, 6)
-    ops.algorithm("Linear")
-    ops.integrator("LoadControl", 1.0)
-    ops.analysis("Static")
-    if ops.analyze(1) != 0:
-        raise RuntimeError("OpenSees static analysis of the cantilever failed")
+    linear_static(ops, "the cantilever")
     deflection = float(ops.nodeDisp(n_elements + 1, 2))
     ops.wipe()
     return deflection

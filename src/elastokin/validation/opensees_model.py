@@ -63,6 +63,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .elastokin_side import elastokin_at_pose, elastokin_node_motion, elastokin_tip_forces
+from .opensees_static import linear_static
 from .poses import (
     CIRCLE_POSES,
     PoseStructure,
@@ -342,13 +343,7 @@ class OpenSeesRobot:
         """Linear static solution under gravity."""
         ops = self.ops
         self.build(gravity=True)
-        ops.system("FullGeneral")
-        ops.test("NormDispIncr", 1e-12, 6)
-        ops.algorithm("Linear")
-        ops.integrator("LoadControl", 1.0)
-        ops.analysis("Static")
-        if ops.analyze(1) != 0:
-            raise RuntimeError("OpenSees static analysis failed")
+        linear_static(ops, "the robot under gravity")
         return self._static_result()
 
     def _static_result(self) -> StaticResult:
