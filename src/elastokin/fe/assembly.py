@@ -94,10 +94,12 @@ class LinkModel:
         """A per-node-DOF array (..., dpn) repeated over the link's nodes, then 0 for the
         entries of the joint node: (..., N)."""
         per_node = np.asarray(per_node)
-        shape = (*per_node.shape[:-1], self.n_elements + 1, per_node.shape[-1])
-        # the same as np.tile along the last axis, without its per-repeat copies
-        out = np.broadcast_to(per_node[..., None, :], shape).reshape(*shape[:-2], -1)
-        return _padded(out, self.n_dof)
+        out = np.zeros((*per_node.shape[:-1], self.n_dof), dtype=per_node.dtype)
+        nodes = out[..., :self.n_node_dofs].reshape(
+            *per_node.shape[:-1], self.n_elements + 1, per_node.shape[-1])
+        # one broadcast assignment: reshaping a broadcast view copies element by element
+        nodes[...] = per_node[..., None, :]
+        return out
 
     @cached_property
     def tables(self) -> SolverTables:
