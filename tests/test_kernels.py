@@ -295,3 +295,41 @@ def test_strains_in_blocks_equal_the_recovery_rows_applied_to_scaled_link_vector
             ref = (zeta * Le ** (d - order)) @ asm.link.recovery[quantity].T
             np.testing.assert_allclose(whole[quantity], ref, rtol=1e-12,
                                        atol=1e-14 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("overrides", [(), ("discretization.element=hermite3",
+                                            "model.shear_deformation=true"), JOINTS])
+def test_loads_and_stresses_in_blocks_equal_the_instant_by_instant_ones(overrides):
+    # Q_q of each instant on its own (SystemAssembler.load, paper (11)) and the stresses of
+    # the strains of all instants at once (paper (14)-(15)): the blocks of instants that keep
+    # a long path's temporaries small must give the same numbers
+    from elastokin.solve.stress import equivalent_stress, stress_history
+
+    _, asm = reference_assembler(list(overrides), 30)
+    by_instant = np.array([asm.load(k) for k in range(31)])
+    np.testing.assert_allclose(asm.loads(block=7), by_instant, rtol=1e-13,
+                               atol=1e-13 * np.abs(by_instant).max())
+    np.testing.assert_array_equal(asm.loads(block=7), asm.loads())
+    q = np.random.default_rng(5).normal(size=(31, asm.n_dof)) * 1e-5
+    steps = np.arange(31)
+    strains = asm.strains(q, steps)
+    moduli = {"E": 2.1e11, "G": 8e10, "r": 0.02}
+    sigma, least = stress_history(asm, q, steps, block=7, **moduli)
+    np.testing.assert_array_equal(sigma, equivalent_stress(**strains, **moduli))
+    np.testing.assert_array_equal(least, strains["axial_strain"].min(axis=-1))
+
+
+@pytest.mark.parametrize("kind", ["hermite5", "hermite3"])
+def test_node_scales_are_the_element_scale_factors_of_one_node(kind):
+    # the definition: t_i = sqrt(m_f L) L^d(i), s_i = sqrt(k_f) L^(d(i) - p_f/2)
+    # (elements.scale_factors), here evaluated per distinct power of L_e
+    from elastokin.fe import elements
+    from elastokin.fe.assembly import node_scales
+
+    _, asm = reference_assembler([f"discretization.element={kind}"], 3)
+    Le = np.random.default_rng(2).uniform(0.05, 0.4, size=(4, 5))
+    t, s = node_scales(asm.link, Le)
+    t_ref, s_ref = elements.scale_factors(kind, asm.link.props, Le)
+    dpn = asm.link.dofs_per_node
+    np.testing.assert_allclose(t, t_ref[..., :dpn], rtol=1e-14)
+    np.testing.assert_allclose(s, s_ref[..., :dpn], rtol=1e-14)

@@ -255,7 +255,7 @@ def tip_transfer(frames: np.ndarray, arms: np.ndarray) -> np.ndarray:
     u_S = Δp + Δθ × r_m = [I, −[r_m]×] h_0 in the fixed frame, then rotated into the link frame.
     """
     G = np.concatenate([np.broadcast_to(np.eye(3), arms.shape + (3,)), -skew(arms)], axis=-1)
-    return np.swapaxes(frames, -1, -2) @ G
+    return np.einsum("...ba,...bc->...ac", frames, G)
 
 
 @dataclass(frozen=True, eq=False)
@@ -298,9 +298,9 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     s_nodes = l_o + exposed[..., None] * link.node_fraction          # (n_t, n_l, n_nodes)
     a_nodes = kin.point_acceleration(s_nodes)
     field = mechanism.gravity - a_nodes                                # (n_t, n_l, n_nodes, 3)
-    RT = np.swapaxes(frames, -1, -2)[:, :, None]                       # (n_t, n_l, 1, 3, 3)
-    field_local = (RT @ field[..., None])[..., 0]
-    slope_local = (np.swapaxes(frames, -1, -2) @ (-kin.direction_acceleration)[..., None])[..., 0]
+    # einsum, not stacks of (3, 3) @ (3, 1) matmuls: those are many times slower
+    field_local = np.einsum("tlba,tlnb->tlna", frames, field)
+    slope_local = np.einsum("tlba,tlb->tla", frames, -kin.direction_acceleration)
 
     lay = elements.layout(link.kind)
     dpn = lay.dofs_per_node
@@ -314,16 +314,16 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
 
     platform = mechanism.platform
     R = poses.rotation
-    I_world = R @ platform.inertia @ np.swapaxes(R, -1, -2)
+    I_world = np.einsum("tab,bc,tdc->tad", R, platform.inertia, R)
     n_t = R.shape[0]
     M0 = np.zeros((n_t, 6, 6))
     M0[:, :3, :3] = platform.mass * np.eye(3)
     M0[:, 3:, 3:] = I_world
     w, dw = poses.angular_velocity, poses.angular_acceleration
-    Iw = (I_world @ w[..., None])[..., 0]
+    Iw = np.einsum("tab,tb->ta", I_world, w)
     Q0 = np.concatenate([
         platform.mass * (mechanism.gravity - poses.acceleration),
-        -((I_world @ dw[..., None])[..., 0] + cross(w, Iw)),
+        -(np.einsum("tab,tb->ta", I_world, dw) + cross(w, Iw)),
     ], axis=-1)
     return StructureHistory(Le, frames, transfer, link_load, M0, Q0)
 
@@ -344,6 +344,17 @@ def length_monomials(link: LinkModel) -> tuple[np.ndarray, np.ndarray, np.ndarra
     c_t, c_s = elements.scale_factors(link.kind, link.props, 1.0)
     return (link.tiled(c_t[:dpn]), link.tiled(d + 0.5), link.tiled(c_s[:dpn]),
             link.tiled(d - p / 2))
+
+
+def node_scales(link: LinkModel, element_length: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The scale vectors t, s of :func:`elastokin.fe.elements.scale_factors` on one node's
+    DOF, (..., dpn) each, at element lengths (...), m: from :func:`length_monomials`, with
+    each distinct power of L_e evaluated once."""
+    dpn = link.dofs_per_node
+    c_t, e_t, c_s, e_s = (a[:dpn] for a in length_monomials(link))
+    exponents, of_dof = np.unique(np.concatenate([e_t, e_s]), return_inverse=True)
+    powers = element_length[..., None] ** exponents
+    return c_t * powers[..., of_dof[:dpn]], c_s * powers[..., of_dof[dpn:]]
 
 
 @dataclass(frozen=True, eq=False)

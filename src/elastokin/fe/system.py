@@ -4,7 +4,7 @@ operator of the Newmark integration (paper (11)–(13)).
 :class:`SystemAssembler` evaluates the link matrices from the power stack of
 :class:`~elastokin.fe.assembly.SolverTables` (one small product per instant), ties them to the
 platform through the tip transfer matrices of the :class:`~elastokin.fe.assembly.StructureHistory`
-and returns them as block-arrow matrices; :class:`KedStep` is what
+and returns them as block-arrow matrices; :class:`~elastokin.fe.ked_step.KedStep` is what
 :func:`elastokin.solve.newmark.integrate` asks of the system at each step.
 """
 
@@ -17,7 +17,8 @@ import numpy as np
 
 from . import elements, geometric
 from .arrow import ArrowMatrix, BandedArrow
-from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory
+from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory, node_scales
+from .ked_step import KedStep
 from .recovery import recovered, rows_applied
 
 #: Link vectors up to this size are multiplied by the dense reference matrices in the products
@@ -30,8 +31,9 @@ class KernelArrays:
     """What the compiled kernels read of a :class:`SystemAssembler`: the length powers
     (n_t, n_l, P) and ``is_mass`` (P,) that weight the power ``stack``, the free-block size
     ``n_f`` and half-bandwidth ``w``, the tip ``transfer`` (n_t, n_l, 3, 6), the
-    ``platform_mass`` (n_t, 6, 6), the scale vectors ``t``, ``s`` (n_t, n_l, N), and the link's
-    kernel ``order``, ``M_band``, ``K_band``, ``free`` and ``tip`` positions. With geometric
+    ``platform_mass`` (n_t, 6, 6), the scale vectors ``t``, ``s`` per node (n_t, n_l, dpn) with
+    ``scale_column`` (N,), the column of each link DOF's scale (−1: the joint node, scale 0),
+    and the link's kernel ``order``, ``M_band``, ``K_band``, ``free`` and ``tip`` positions. With geometric
     stiffness: ``is_geometric`` (P,) marks the power columns of K_G (they are not in the
     Rayleigh damping), ``axial_force`` (n_t, n_l, n_e) the element forces (shape (0, 0, 0)
     without), ``element_length`` (n_t, n_l) and the element data of
@@ -48,6 +50,7 @@ class KernelArrays:
     platform_mass: np.ndarray
     t: np.ndarray
     s: np.ndarray
+    scale_column: np.ndarray
     order: np.ndarray
     M_band: np.ndarray
     K_band: np.ndarray
@@ -74,7 +77,7 @@ class SystemAssembler:
     geometric stiffness K_G of the elements under those forces (:mod:`elastokin.fe.geometric`):
     its terms P_e L_e^p are further columns of the length powers that weight the stacked
     blocks (:attr:`~elastokin.fe.assembly.LinkModel.geometric`). The Rayleigh damping stays
-    C_q = a M_q + b K_q of the elastic stiffness (:class:`KedStep`).
+    C_q = a M_q + b K_q of the elastic stiffness (:class:`~elastokin.fe.ked_step.KedStep`).
 
     With a shear-deformable link (:attr:`~elastokin.fe.assembly.LinkModel.shear`) the bending
     terms' weights a_j(L_e) L_e^p are further columns of the length powers, and each product
@@ -92,9 +95,9 @@ class SystemAssembler:
         self._tables = link.tables
         self._M, self._K = self._tables.M_blocks, self._tables.K_blocks
         # the scale vectors of every instant at once (they depend on the element length only)
-        t, s = elements.scale_factors(link.kind, link.props, structure.element_length)
-        dpn = link.dofs_per_node
-        self._t, self._s = link.tiled(t[..., :dpn]), link.tiled(s[..., :dpn])
+        # per node, not per link DOF: the nodes repeat them, and a long path's full scale
+        # vectors would be the largest arrays of a case (link.tiled spreads them out)
+        self._t_node, self._s_node = node_scales(link, structure.element_length)
         # and the powers of the element length that weight the stacked reference blocks
         self._length_powers = structure.element_length[..., None] ** self._tables.powers
         self._stack, self._is_mass = self._tables.stack, self._tables.is_mass
@@ -149,8 +152,8 @@ class SystemAssembler:
         times the root of the term's weight in each DOF's bending plane (0 off bending)."""
         plane = self.link.shear.plane
         root_m, root_s = self._shear_roots
-        return (self._t[k] * root_m[k][..., j, :][..., plane],
-                self._s[k] * root_s[k][..., j, :][..., plane])
+        t, s = self.link.tiled(self._t_node[k]), self.link.tiled(self._s_node[k])
+        return (t * root_m[k][..., j, :][..., plane], s * root_s[k][..., j, :][..., plane])
 
     @property
     def n_terms(self) -> int:
@@ -184,8 +187,9 @@ class SystemAssembler:
             is_mass=c(self._is_mass, dtype=float), is_geometric=c(self._is_geometric, float),
             stack=c(self._stack, dtype=float),
             n_f=int(self.link.free.size), w=int(tables.w), transfer=self._transfer,
-            platform_mass=self._platform_mass, t=c(self._t, dtype=float),
-            s=c(self._s, dtype=float), order=tables.order, M_band=tables.M_band,
+            platform_mass=self._platform_mass, t=self._t_node, s=self._s_node,
+            scale_column=self.link.tiled(np.arange(1, self.link.dofs_per_node + 1)) - 1,
+            order=tables.order, M_band=tables.M_band,
             K_band=tables.K_band, free=tables.free_position, tip=tables.tip_position,
             axial_force=c(axial, dtype=float),
             element_length=c(self.structure.element_length, dtype=float),
@@ -197,7 +201,7 @@ class SystemAssembler:
 
     def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""
-        return self._t[k], self._s[k]
+        return self.link.tiled(self._t_node[k]), self.link.tiled(self._s_node[k])
 
     def _arrow(self, blocks, scale, T, head) -> ArrowMatrix:
         ff, fc, cc = blocks
@@ -262,16 +266,22 @@ class SystemAssembler:
         return rows_applied(X, link.recovery[which] if A is None else A,
                             lambda: link.sparse[which], _DENSE_PRODUCT_LIMIT)
 
-    def loads(self) -> np.ndarray:
-        """Q_q at every instant, (n_t, n_dof), batched (see :meth:`load`)."""
-        g = self.structure.link_load_field
-        F = self._t * self._through("M", self._t * g)
-        for j in range(self.n_terms):
-            tj = self.term_scales(j, slice(None))[0]
-            F = F + tj * ((tj * g) @ self.link.shear.M_terms[j].T)
-        T = self.structure.transfer
-        Q0 = self.structure.platform_load + np.einsum("tkai,tka->ti", T, F[:, :, self.link.tip])
-        return np.concatenate([Q0, F[:, :, self.link.free].reshape(len(F), -1)], axis=1)
+    def loads(self, block: int = 2048) -> np.ndarray:
+        """Q_q at every instant, (n_t, n_dof), batched ``block`` instants at a time, so that
+        the temporaries stay small (see :meth:`load`)."""
+        n_t = len(self._t_node)
+        out = np.empty((n_t, self.n_dof))
+        for first in range(0, n_t, block):
+            k = slice(first, min(first + block, n_t))
+            t, g = self.link.tiled(self._t_node[k]), self.structure.link_load_field[k]
+            F = t * self._through("M", t * g)
+            for j in range(self.n_terms):
+                tj = self.term_scales(j, k)[0]
+                F += tj * ((tj * g) @ self.link.shear.M_terms[j].T)
+            out[k, :6] = self.structure.platform_load[k] + np.einsum(
+                "tkai,tka->ti", self.structure.transfer[k], F[:, :, self.link.tip])
+            out[k, 6:] = F[:, :, self.link.free].reshape(len(F), -1)
+        return out
 
     def step(self, k: int, damping=None, load: np.ndarray | None = None) -> KedStep:
         """The system at instant k for :func:`elastokin.solve.newmark.integrate`, with Rayleigh
@@ -355,12 +365,12 @@ class SystemAssembler:
         if which not in ("M", "K"):
             raise ValueError(f"product: expected which = 'M' or 'K', got {which!r}")
         k = np.asarray(k)
-        every = k.shape == (len(self._t),) and bool((k == np.arange(len(k))).all())
+        every = k.shape == (len(self._t_node),) and bool((k == np.arange(len(k))).all())
         pick = (lambda a: a) if every else (lambda a: a[k])   # a whole history: no copies
         tables = self._tables
         mass = which == "M"
         out = link_kernels.link_product_along(
-            pick(self._t if mass else self._s), tables.order,
+            self.link.tiled(pick(self._t_node if mass else self._s_node)), tables.order,
             tables.M_band if mass else tables.K_band, tables.free_position,
             tables.tip_position, pick(self._transfer),
             pick(self._platform_mass) if mass else np.zeros((0, 6, 6)),
@@ -374,7 +384,7 @@ class SystemAssembler:
                 np.zeros((0, 6, 6)), np.ascontiguousarray(q, dtype=float))
         for band in (() if mass else tables.joint_band):
             out += link_kernels.link_product_along(
-                np.ones((len(k), *self._s.shape[1:])), tables.order, band,
+                np.ones((len(k), self._s_node.shape[1], self.link.n_dof)), tables.order, band,
                 tables.free_position, tables.tip_position, pick(self._transfer),
                 np.zeros((0, 6, 6)), np.ascontiguousarray(q, dtype=float))
         if not mass and self.axial_force is not None:
@@ -439,59 +449,3 @@ class SystemAssembler:
                 out[quantity] = (out[quantity] + phi[field][..., None] * shear) \
                     / (1.0 + phi[field][..., None])
         return out
-
-
-class KedStep:
-    """The KED system at one instant in the :class:`~elastokin.solve.newmark.StepSystem` protocol.
-
-    ``effective`` builds c_M M + c_C C + c_K K as one :class:`BandedArrow` from the stacked
-    reference blocks (:meth:`SystemAssembler.combined`), which the banded kernels factor and
-    solve; ``apply`` multiplies through the links (ζ = G q, y = Gᵀ A ζ) without forming a
-    matrix, in one kernel call (:func:`elastokin.fe.link_kernels.link_products`).
-    """
-
-    def __init__(self, assembler: SystemAssembler, k: int, damping, load: np.ndarray):
-        self.asm, self.k, self.load = assembler, k, load
-        self.a, self.b = (0.0, 0.0) if damping is None else (damping.a, damping.b)
-
-    def effective(self, c_mass: float, c_damping: float, c_stiffness: float) -> BandedArrow:
-        # the Rayleigh damping is of the elastic stiffness: K_G enters with c_stiffness only
-        return self.asm.combined(self.k, c_mass + c_damping * self.a,
-                                 c_stiffness + c_damping * self.b, c_stiffness)
-
-    def apply(self, x_mass, x_damping, x_stiffness) -> np.ndarray:
-        from . import link_kernels
-
-        zero = np.zeros(self.load.size)
-        xm = zero if x_mass is None else np.ascontiguousarray(x_mass, dtype=float)
-        xd = zero if x_damping is None else np.ascontiguousarray(x_damping, dtype=float)
-        xk = zero if x_stiffness is None else np.ascontiguousarray(x_stiffness, dtype=float)
-        asm, k = self.asm, self.k
-        tables = asm._tables
-        y = link_kernels.link_products(asm._t[k], asm._s[k], tables.order, tables.M_band,
-                                       tables.K_band, tables.free_position, tables.tip_position,
-                                       asm._transfer[k], asm._platform_mass[k], xm, xd, xk,
-                                       self.a, self.b)
-        for j in range(asm.n_terms):
-            tj, sj = asm.term_scales(j, k)
-            y = y + link_kernels.link_products(
-                np.ascontiguousarray(tj), np.ascontiguousarray(sj), tables.order,
-                tables.shear.M_band[j], tables.shear.K_band[j], tables.free_position,
-                tables.tip_position, asm._transfer[k], np.zeros((6, 6)), xm, xd, xk,
-                self.a, self.b)
-        for band in tables.joint_band:
-            # the springs: stiffness only, scale 1 (they do not depend on the element length):
-            # b K_J x_damping + K_J x_stiffness, in the order of the compiled loop
-            def spring(x, band=band):
-                return link_kernels.link_product_along(
-                    np.ones((1, *asm._s.shape[1:])), tables.order, band, tables.free_position,
-                    tables.tip_position, asm._transfer[k][None], np.zeros((0, 6, 6)),
-                    x[None])[0]
-
-            if x_damping is not None and self.b != 0.0:
-                y = y + self.b * spring(xd)
-            if x_stiffness is not None:
-                y = y + spring(xk)
-        if asm.axial_force is not None and x_stiffness is not None:
-            y = y + asm.geometric_product(xk[None], np.array([k]))[0]
-        return y

@@ -28,7 +28,7 @@ from ..model.spatial import cross
 from .compiled import energy_balance_trajectory, integrate_trajectory
 from .modal import natural_frequencies
 from .newmark import EnergyBalance, Rayleigh, initial_acceleration
-from .stress import equivalent_stress
+from .stress import stress_history
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,8 +141,10 @@ class ModelValidityWarning(UserWarning):
     """The case runs outside the assumptions of linear KED (small deformation, no buckling)."""
 
 
-def buckling_ratio(case: Case, axial_strain: np.ndarray, exposed_length: np.ndarray) -> np.ndarray:
-    """Largest compressive axial force of each link over its Euler load, (n_t, n_l).
+def buckling_ratio(case: Case, least_axial_strain: np.ndarray, exposed_length: np.ndarray
+                   ) -> np.ndarray:
+    """Largest compressive axial force of each link over its Euler load, (n_t, n_l), from each
+    link's least axial strain over its stations (n_t, n_l).
 
     The exposed link is clamped at the cylinder exit and pinned at the spherical joint:
     P_cr = π² E I / (0.6992 L)² = 20.19 E I / L² (Timoshenko & Gere, *Theory of Elastic
@@ -150,7 +152,7 @@ def buckling_ratio(case: Case, axial_strain: np.ndarray, exposed_length: np.ndar
     cannot see buckling, so near 1 its results are void.
     """
     mat, sec = case.mechanism.link_material, case.mechanism.section
-    compression = np.maximum(0.0, -(mat.youngs_modulus * sec.area * axial_strain).min(axis=-1))
+    compression = np.maximum(0.0, -mat.youngs_modulus * sec.area * least_axial_strain)
     critical = 20.19 * mat.youngs_modulus * sec.second_moment / exposed_length**2
     return compression / critical
 
@@ -243,11 +245,11 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     with phase(f"{case.name}: energy balance"):
         balance = energy_balance_trajectory(assembler, history, loads, damping)
     with phase(f"{case.name}: strains and stresses"):
-        strains = assembler.strains(history.displacement, steps)
-        sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
-                                  G=mech.link_material.shear_modulus, r=mech.section.radius,
-                                  formula=case.stress_formula)
-    ratio = buckling_ratio(case, strains["axial_strain"], kin.length - mech.cylinder_length)
+        sigma, least_axial = stress_history(
+            assembler, history.displacement, steps, E=mech.link_material.youngs_modulus,
+            G=mech.link_material.shear_modulus, r=mech.section.radius,
+            formula=case.stress_formula)
+    ratio = buckling_ratio(case, least_axial, kin.length - mech.cylinder_length)
     notes = validity_warnings(case, history.displacement, kin.length - mech.cylinder_length,
                               ratio, time)
     for note in notes:

@@ -2,7 +2,7 @@
 terms of its energy balance, with no Python per step.
 
 Each step does what :func:`elastokin.solve.newmark.integrate` does with a
-:class:`~elastokin.fe.system.KedStep` (the same kernels, called from one compiled loop):
+:class:`~elastokin.fe.ked_step.KedStep` (the same kernels, called from one compiled loop):
 
 1. the effective matrix K̂ = (a_0 + a_1 α) M_q + (1 + a_1 β_R) K_q, with Rayleigh C_q = α M_q +
    β_R K_q, from the element-length powers of the instant and the stacked reference blocks
@@ -32,15 +32,16 @@ from .newmark import EnergyBalance, NewmarkResult, Rayleigh
 
 @njit(cache=True)
 def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers, stack, n_f, w,
-                  transfer, platform_mass, t, s, order, M_band, K_band, free, tip,
-                  c, c_mass, ray_a, ray_b, sh_M_band, sh_K_band, sh_root_m, sh_root_s,
+                  transfer, platform_mass, t, s, scale_column, order, M_band, K_band, free,
+                  tip, c, c_mass, ray_a, ray_b, sh_M_band, sh_K_band, sh_root_m, sh_root_s,
                   sh_plane, joint_band):
     """Steps ``first`` … ``last − 1`` → ``first + 1`` … ``last`` of the Newmark integration of
     the KED system, in place in U, V, A (n_t, n_dof), from the state in row ``first``.
 
     ``c`` holds a_0 … a_5, dt (1 − γ), dt γ; ``weights_of_powers`` (P,) the weights of the
     stiffness and mass powers in K̂; ``c_mass`` the weight of M_q in K̂ (for the platform's
-    mass). The shear terms of a Timoshenko link (``sh_*``, none for Euler-Bernoulli: shape
+    mass); ``t``, ``s`` (n_t, n_l, dpn) the scale vectors per node, spread over the link DOF
+    by ``scale_column`` (:func:`_spread`). The shear terms of a Timoshenko link (``sh_*``, none for Euler-Bernoulli: shape
     (0, ...)) add their products with the scale vectors t_j = t √a_j (:func:`_term_scale`),
     the springs of compliant joints (``joint_band``, none: shape (0, ...)) their damping
     b K_J with scale 1. Returns (0, 0) or (the step, 1 + the pivot) where K̂ was not positive definite.
@@ -48,11 +49,14 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
     n = U.shape[1]
     zero = np.zeros(n)
     zero66 = np.zeros((6, 6))
-    tj = np.empty(t.shape[1:])
-    sj = np.empty(t.shape[1:])
-    unit = np.ones(t.shape[1:])
-    zj = np.empty(t.shape[2])
-    yj = np.empty(t.shape[2])
+    n_l, N = t.shape[1], scale_column.size
+    tk = np.empty((n_l, N))
+    sk = np.empty((n_l, N))
+    tj = np.empty((n_l, N))
+    sj = np.empty((n_l, N))
+    unit = np.ones((n_l, N))
+    zj = np.empty(N)
+    yj = np.empty(N)
     spring = np.empty(U.shape[1])
     n_l, P = length_powers.shape[1], length_powers.shape[2]
     weights = np.empty((n_l, P))
@@ -63,6 +67,8 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
     v = V[first].copy()
     a = A[first].copy()
     for k in range(first + 1, last + 1):
+        _spread(t[k], scale_column, tk)
+        _spread(s[k], scale_column, sk)
         for m in range(n_l):
             for p in range(P):
                 weights[m, p] = length_powers[k, m, p] * weights_of_powers[p]
@@ -75,11 +81,11 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
             xd[i] = c[1] * u[i] + c[4] * v[i] + c[5] * a[i]
         # the products of the terms summed first, then the load: the order of KedStep.apply
         # and newmark.integrate, so that the two paths agree to the last bit
-        y = link_products(t[k], s[k], order, M_band, K_band, free, tip, transfer[k],
+        y = link_products(tk, sk, order, M_band, K_band, free, tip, transfer[k],
                           platform_mass[k], xm, xd, zero, ray_a, ray_b)
         for j in range(sh_M_band.shape[0]):
-            _term_scale(t[k], sh_root_m[k], j, sh_plane, tj)
-            _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+            _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
+            _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
             y += link_products(tj, sj, order, sh_M_band[j], sh_K_band[j], free, tip,
                                transfer[k], zero66, xm, xd, zero, ray_a, ray_b)
         for j in range(joint_band.shape[0] if ray_b != 0.0 else 0):
@@ -125,6 +131,16 @@ def static_states(loads, length_powers, weights_of_powers, stack, n_f, w, transf
             return U, 1 + k
         U[k] = x
     return U, 0
+
+
+@njit(cache=True)
+def _spread(per_node, column, out):
+    """out (n_l, N) = the per-node scale vectors (n_l, dpn) of an instant on every link DOF:
+    column[i] the node DOF of entry i, −1 for the joint node's entries (scale 0)."""
+    n_l, N = out.shape
+    for m in range(n_l):
+        for i in range(N):
+            out[m, i] = per_node[m, column[i]] if column[i] >= 0 else 0.0
 
 
 @njit(cache=True)
@@ -233,7 +249,7 @@ def _dot(x, y):
 
 
 @njit(cache=True)
-def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfer,
+def energy_terms(U, V, A, loads, t, s, scale_column, order, M_band, K_band, free, tip, transfer,
                  platform_mass, ray_a, ray_b, axial, length, Gr, gexp, pos, sh_M_band,
                  sh_K_band, sh_root_m, sh_root_s, sh_plane, joint_band):
     """The per-instant terms of the energy balance in one pass over the history.
@@ -251,15 +267,17 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
     terms of a Timoshenko link (``sh_*``) and the springs of compliant joints
     (``joint_band``) add to M and K as in :func:`newmark_steps`.
     """
-    unit = np.ones(t.shape[1:])
+    n_l, N = t.shape[1], scale_column.size
+    tk = np.empty((n_l, N))
+    sk = np.empty((n_l, N))
+    unit = np.ones((n_l, N))
     n_terms = sh_M_band.shape[0]
-    tj = np.empty(t.shape[1:])
-    sj = np.empty(t.shape[1:])
+    tj = np.empty((n_l, N))
+    sj = np.empty((n_l, N))
     extra = np.empty(U.shape[1])
     geometric = axial.shape[0] > 0
     sink = np.empty(U.shape[1])
     n_t, n = U.shape
-    N = t.shape[2]
     z = np.empty(N)
     y = np.empty(N)
     MV = np.empty(n)
@@ -273,14 +291,16 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
     for k in range(n_t):
         T = transfer[k]
         M0 = platform_mass[k]
-        _product(t[k], order, M_band, free, tip, T, V[k], z, y, MV)
+        _spread(t[k], scale_column, tk)
+        _spread(s[k], scale_column, sk)
+        _product(tk, order, M_band, free, tip, T, V[k], z, y, MV)
         _platform(M0, V[k], MV)
-        _product(t[k], order, M_band, free, tip, T, A[k], z, y, MA)
+        _product(tk, order, M_band, free, tip, T, A[k], z, y, MA)
         _platform(M0, A[k], MA)
-        _product(s[k], order, K_band, free, tip, T, U[k], z, y, KU)
+        _product(sk, order, K_band, free, tip, T, U[k], z, y, KU)
         for j in range(n_terms):
-            _term_scale(t[k], sh_root_m[k], j, sh_plane, tj)
-            _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+            _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
+            _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
             _product(tj, order, sh_M_band[j], free, tip, T, V[k], z, y, extra)
             MV += extra
             _product(tj, order, sh_M_band[j], free, tip, T, A[k], z, y, extra)
@@ -293,9 +313,9 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
         if geometric:
             _geometric(axial[k], length[k], Gr, gexp, pos, free, tip, T, U[k], z, y, KU)
         if ray_b != 0.0:
-            _product(s[k], order, K_band, free, tip, T, V[k], z, y, KV)
+            _product(sk, order, K_band, free, tip, T, V[k], z, y, KV)
             for j in range(n_terms):
-                _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+                _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
                 _product(sj, order, sh_K_band[j], free, tip, T, V[k], z, y, extra)
                 KV += extra
             for j in range(joint_band.shape[0]):
@@ -321,15 +341,15 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
             terms[k + 1, 2] += 0.5 * _dot(tmp, CV)
         # the previous and the next state under this instant's matrices: quadratic forms
         if k > 0:
-            terms[k, 3] = 0.5 * (_quadratic(t[k], order, M_band, free, tip, T, V[k - 1], z)
+            terms[k, 3] = 0.5 * (_quadratic(tk, order, M_band, free, tip, T, V[k - 1], z)
                                  + _platform_quadratic(M0, V[k - 1])
-                                 + _quadratic(s[k], order, K_band, free, tip, T, U[k - 1], z))
+                                 + _quadratic(sk, order, K_band, free, tip, T, U[k - 1], z))
             if geometric:
                 terms[k, 3] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free, tip,
                                                 T, U[k - 1], z, y, sink)
             for j in range(n_terms):
-                _term_scale(t[k], sh_root_m[k], j, sh_plane, tj)
-                _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+                _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
+                _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
                 terms[k, 3] += 0.5 * (
                     _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k - 1], z)
                     + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k - 1], z))
@@ -337,15 +357,15 @@ def energy_terms(U, V, A, loads, t, s, order, M_band, K_band, free, tip, transfe
                 terms[k, 3] += 0.5 * _quadratic(unit, order, joint_band[j], free, tip, T,
                                                 U[k - 1], z)
         if k + 1 < n_t:
-            terms[k + 1, 4] = 0.5 * (_quadratic(t[k], order, M_band, free, tip, T, V[k + 1], z)
+            terms[k + 1, 4] = 0.5 * (_quadratic(tk, order, M_band, free, tip, T, V[k + 1], z)
                                      + _platform_quadratic(M0, V[k + 1])
-                                     + _quadratic(s[k], order, K_band, free, tip, T, U[k + 1], z))
+                                     + _quadratic(sk, order, K_band, free, tip, T, U[k + 1], z))
             if geometric:
                 terms[k + 1, 4] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free,
                                                     tip, T, U[k + 1], z, y, sink)
             for j in range(n_terms):
-                _term_scale(t[k], sh_root_m[k], j, sh_plane, tj)
-                _term_scale(s[k], sh_root_s[k], j, sh_plane, sj)
+                _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
+                _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
                 terms[k + 1, 4] += 0.5 * (
                     _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k + 1], z)
                     + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k + 1], z))
@@ -415,8 +435,8 @@ def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0,
         last = min(first + block, n_t - 1)
         step, status = newmark_steps(
             first, last, U, V, A, loads, arr.length_powers, weights_of_powers, arr.stack,
-            arr.n_f, arr.w, arr.transfer, arr.platform_mass, arr.t, arr.s, arr.order,
-            arr.M_band, arr.K_band, arr.free, arr.tip, c, c_mass, ray_a, ray_b,
+            arr.n_f, arr.w, arr.transfer, arr.platform_mass, arr.t, arr.s, arr.scale_column,
+            arr.order, arr.M_band, arr.K_band, arr.free, arr.tip, c, c_mass, ray_a, ray_b,
             arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass, arr.shear_root_stiffness,
             arr.shear_plane, arr.joint_band)
         if status:
@@ -436,8 +456,8 @@ def energy_balance_trajectory(asm: SystemAssembler, history: NewmarkResult, load
     U, V, A = history.displacement, history.velocity, history.acceleration
     ray_a, ray_b = (0.0, 0.0) if damping is None else (float(damping.a), float(damping.b))
     terms = energy_terms(U, V, A, np.ascontiguousarray(loads, dtype=float), arr.t, arr.s,
-                         arr.order, arr.M_band, arr.K_band, arr.free, arr.tip, arr.transfer,
-                         arr.platform_mass, ray_a, ray_b, arr.axial_force, arr.element_length,
+                         arr.scale_column, arr.order, arr.M_band, arr.K_band, arr.free,
+                         arr.tip, arr.transfer, arr.platform_mass, ray_a, ray_b, arr.axial_force, arr.element_length,
                          arr.Gr, arr.geometric_exponent, arr.element_position,
                          arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass,
                          arr.shear_root_stiffness, arr.shear_plane, arr.joint_band)

@@ -47,3 +47,27 @@ def equivalent_stress(axial_strain, curvature_v, curvature_w, twist_rate, *, E: 
     else:
         raise ValueError(f"formula: expected 'exact' or 'paper', got {formula!r}")
     return np.sqrt(sigma**2 + 3.0 * tau**2)
+
+
+def stress_history(assembler, q: np.ndarray, k: np.ndarray, *, E: float, G: float, r: float,
+                   formula: StressFormula = "exact", block: int = 2048
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """The equivalent stress at the links' stations, Pa, (len(k), n_l, n_stations), and each
+    link's least axial strain u′ over its stations (len(k), n_l), of the system vectors q
+    (len(k), n_dof) at instants k of ``assembler`` (a
+    :class:`~elastokin.fe.system.SystemAssembler`).
+
+    The strains are recovered ``block`` instants at a time and reduced there, so that the four
+    strain histories of a long path are never all in memory (fresh memory is slow to touch; a
+    30,000-step path's strains are 10 MB each).
+    """
+    k = np.asarray(k)
+    n_l = assembler.structure.element_length.shape[1]
+    sigma = np.empty((len(k), n_l, assembler.link.station_fraction.size))
+    least_axial = np.empty((len(k), n_l))
+    for first in range(0, len(k), block):
+        part = slice(first, first + block)
+        strains = assembler.strains(q[part], k[part], block)
+        sigma[part] = equivalent_stress(**strains, E=E, G=G, r=r, formula=formula)
+        least_axial[part] = strains["axial_strain"].min(axis=-1)
+    return sigma, least_axial

@@ -33,7 +33,7 @@ from ..model.config import Case
 from ..model.trajectory import constant_pose, rotation_matrix
 from ..quantities import AXES, COMPONENTS
 from .case import build_assembler, frequencies_at
-from .stress import equivalent_stress
+from .stress import stress_history
 
 MASK_REASONS = ("", "outside the stroke", "off the R-P-S plane", "near a singularity")
 """The values of ``mask``: empty for a pose that is analysed."""
@@ -117,10 +117,9 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
             stiff[k] = factor.S @ factor.S.T                # the Schur complement onto h_0
             comp[k] = np.linalg.inv(stiff[k])
         freq[ok] = frequencies_at(asm, range(len(ok)), n_modes, sub.time)
-        strains = asm.strains(U, np.arange(len(ok)))
-        sigma = equivalent_stress(**strains, E=mech.link_material.youngs_modulus,
-                                  G=mech.link_material.shear_modulus, r=mech.section.radius,
-                                  formula=case.stress_formula)
+        sigma = stress_history(asm, U, np.arange(len(ok)), E=mech.link_material.youngs_modulus,
+                               G=mech.link_material.shear_modulus, r=mech.section.radius,
+                               formula=case.stress_formula)[0]
         stress[ok] = sigma.reshape(len(ok), -1).max(axis=1)
     eig = np.full(n, np.nan)
     trans = np.full(n, np.nan)

@@ -97,7 +97,7 @@ def benchmark_against_opensees(*, n_steps: int = 1000, n_modes: int = 6, repeat:
       frequencies). OpenSees (:meth:`OpenSeesRobot.step_response`: builds its model, then
       factors K̂ once, ``-factorOnce``); elastokin builds its assembler along the
       ``n_steps + 1`` instants and re-evaluates, assembles and factors its matrices at every
-      step (the :class:`~elastokin.fe.system.KedStep` path of ``simulate``).
+      step (the :class:`~elastokin.fe.ked_step.KedStep` path of ``simulate``).
     * Modal: the lowest ``n_modes`` frequencies, each program from the case's raw data
       (OpenSees: model, assembly, constraint elimination, dense ``eigh``,
       :meth:`OpenSeesRobot.frequencies`; elastokin: kinematics, assembler,
