@@ -49,9 +49,23 @@ def test_a_changed_value_changes_one_chunk():
     assert changed == ["cases.1"]
 
 
+@pytest.mark.parametrize("n_cases, size, n_chunks", [
+    (15, 16, 1), (64, 16, 4), (100, 20, 5), (1000, 64, 16), (10000, 200, 50)])
+def test_auto_chunk_size_grows_as_the_root_of_the_study(n_cases, size, n_chunks):
+    # max(16, ceil(2 sqrt(n))): a chunk's start costs about five cases, a changed value
+    # reruns its chunk; the numbers of the chunk_size documentation
+    from elastokin.study.execution import auto_chunk_size, chunks_of
+
+    assert auto_chunk_size(n_cases) == size
+    chunks = chunks_of({}, [f"c{k}" for k in range(n_cases)], "auto")
+    assert len(chunks) == n_chunks and max(map(len, chunks.values())) <= size
+
+
 @pytest.mark.parametrize("execution, message", [
-    ({"chunk_size": 0}, "execution.chunk_size: expected a number >= 1, got 0"),
-    ({"chunk_size": 2.0}, "execution.chunk_size: expected integer, got 2.0"),
+    ({"chunk_size": 0}, "execution.chunk_size: expected 'auto' or an integer >= 1, got 0"),
+    ({"chunk_size": 2.0}, "execution.chunk_size: expected 'auto' or an integer >= 1, got 2.0"),
+    ({"chunk_size": "big"},
+     "execution.chunk_size: expected 'auto' or an integer >= 1, got 'big'"),
     ({"store": "some"}, "execution.store: expected one of 'full', 'indicators', got 'some'"),
     ({"chunks": 3}, "execution: unknown key 'chunks'"),
     ({"sweep_histories_max_cases": -1},

@@ -46,6 +46,8 @@ def _describe(error: jsonschema.ValidationError) -> str:
                f"{expected} items, got {shown}"
     if rule == "oneOf" and key.endswith("frequencies"):
         return f"{key}: expected 'auto' or a list of two positive frequencies in Hz, got {shown}"
+    if rule == "oneOf" and key.endswith("chunk_size"):
+        return f"{key}: expected 'auto' or an integer >= 1, got {shown}"
     if rule in ("oneOf", "anyOf") and error.context:
         # the alternative that came closest: one whose type matched (its error is not a type
         # mismatch), and within it the deepest error, described at its own key

@@ -101,10 +101,12 @@ properties:
       chunk_size:
         description: >
           cases computed by one job (one process: imports and compiled kernels loaded once);
-          the cases of each sweep are cut into chunks of this size in the sweep's order
-        type: integer
-        minimum: 1
-        default: 16
+          the cases of each sweep are cut into chunks of this size in the sweep's order.
+          auto: max(16, ceil(2 sqrt(n))) for a study of n cases
+        oneOf:
+          - {type: integer, minimum: 1}
+          - {const: auto}
+        default: auto
       store:
         description: >
           what a case dataset keeps: full histories, or its trend indicators only (for large
