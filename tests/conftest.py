@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from elastokin.solve import case as solver
-from elastokin.solve.compiled import energy_balance_trajectory, integrate_trajectory
+from elastokin.solve.compiled import integrate_trajectory
+from elastokin.solve.energy_pass import energy_balance_trajectory
 from elastokin.solve.newmark import energy_balance, initial_acceleration, integrate
 
 ENERGIES = ("kinetic", "strain", "external_work", "dissipated", "parametric_work", "residual")

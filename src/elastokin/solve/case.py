@@ -25,7 +25,8 @@ from ..model.config import Case
 from ..model.materials import Material, Section
 from ..model.motion import limb_kinematics, nominal_motion
 from ..model.spatial import cross
-from .compiled import energy_balance_trajectory, integrate_trajectory
+from .compiled import integrate_trajectory
+from .energy_pass import energy_balance_trajectory
 from .modal import natural_frequencies
 from .newmark import EnergyBalance, Rayleigh, initial_acceleration
 from .stress import stress_history

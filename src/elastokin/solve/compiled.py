@@ -1,5 +1,5 @@
-"""The whole trajectory of a case in compiled code: Newmark-β steps of the KED system and the
-terms of its energy balance, with no Python per step.
+"""The whole trajectory of a case in compiled code: Newmark-β steps of the KED system, with no
+Python per step (its energy balance: :mod:`elastokin.solve.energy_pass`).
 
 Each step does what :func:`elastokin.solve.newmark.integrate` does with a
 :class:`~elastokin.fe.ked_step.KedStep` (the same kernels, called from one compiled loop):
@@ -13,10 +13,6 @@ Each step does what :func:`elastokin.solve.newmark.integrate` does with a
    platform, and the solve (:func:`elastokin.fe.kernels.arrow_factor_solve`);
 4. the Newmark update of ü and u̇ (Bathe §9.2.4; notation of :mod:`elastokin.solve.newmark`).
 
-:func:`energy_terms` is the energy balance's one pass over the history: the products with M_q,
-K_q of every instant applied to the state of that instant and of its neighbours, reduced to the
-per-step scalars of :func:`elastokin.solve.newmark.energy_balance` (no (n_t, n_dof) products
-are kept).
 """
 
 from __future__ import annotations
@@ -27,7 +23,7 @@ from ..errors import SingularConfigurationError
 from ..fe.kernels import arrow_factor_solve, njit, sym_band_matvec
 from ..fe.link_kernels import _gather_link, _scatter_link, link_products, tip_blocks_to_arrow
 from ..fe.system import SystemAssembler
-from .newmark import EnergyBalance, NewmarkResult, Rayleigh
+from .newmark import NewmarkResult, Rayleigh
 
 
 @njit(cache=True)
@@ -172,219 +168,12 @@ def _product(scale, order, band, free, tip, T, x, z, y, out):
 
 
 @njit(cache=True)
-def _quadratic(scale, order, band, free, tip, T, x, z) -> float:
-    """xᵀ (Σ_links Gᵀ diag(c) Â diag(c) G) x for one instant: the energy of a state without
-    forming the product vector (each link's band read once)."""
-    n_l, N = scale.shape
-    n_f = free.size
-    w1 = band.shape[1]
-    total = 0.0
-    for m in range(n_l):
-        off = 6 + m * n_f
-        _gather_link(x, off, free, tip, T[m], z)
-        for i in range(N):
-            z[i] *= scale[m, order[i]]
-        for i in range(N):
-            zi = z[i]
-            acc = 0.5 * band[i, 0] * zi
-            for d in range(1, min(w1 - 1, N - 1 - i) + 1):
-                acc += band[i, d] * z[i + d]
-            total += 2.0 * zi * acc
-    return total
-
-
-@njit(cache=True)
-def _geometric(P, L, Gr, gexp, pos, free, tip, T, x, z, y, out) -> float:
-    """out += Σ_links Gᵀ K_G,m G x for one instant, element by element (P (n_l, n_e) the
-    element forces, L (n_l,) the element lengths, the element data of
-    :class:`~elastokin.fe.assembly.GeometricTables`); returns xᵀ K_G,q x."""
-    n_l, N = P.shape[0], z.size
-    n_e, n_el = pos.shape
-    n_f = free.size
-    g = np.empty(n_el)
-    total = 0.0
-    for m in range(n_l):
-        off = 6 + m * n_f
-        _gather_link(x, off, free, tip, T[m], z)
-        for i in range(N):
-            y[i] = 0.0
-        for i in range(n_el):
-            g[i] = L[m] ** gexp[i]
-        for e in range(n_e):
-            for i in range(n_el):
-                acc = 0.0
-                for j in range(n_el):
-                    acc += Gr[i, j] * g[j] * z[pos[e, j]]
-                y[pos[e, i]] += P[m, e] * g[i] * acc
-        for i in range(N):
-            total += z[i] * y[i]
-        _scatter_link(y, off, free, tip, T[m], out)
-    return total
-
-
-@njit(cache=True)
-def _platform_quadratic(M0, x) -> float:
-    acc = 0.0
-    for i in range(6):
-        for j in range(6):
-            acc += x[i] * M0[i, j] * x[j]
-    return acc
-
-
-@njit(cache=True)
 def _platform(M0, x, out):
     for i in range(6):
         acc = 0.0
         for j in range(6):
             acc += M0[i, j] * x[j]
         out[i] += acc
-
-
-@njit(cache=True)
-def _dot(x, y):
-    acc = 0.0
-    for i in range(x.size):
-        acc += x[i] * y[i]
-    return acc
-
-
-@njit(cache=True)
-def energy_terms(U, V, A, loads, t, s, scale_column, order, M_band, K_band, free, tip, transfer,
-                 platform_mass, ray_a, ray_b, axial, length, Gr, gexp, pos, sh_M_band,
-                 sh_K_band, sh_root_m, sh_root_s, sh_plane, joint_band):
-    """The per-instant terms of the energy balance in one pass over the history.
-
-    Returns ``terms`` (n_t, 7): kinetic ½ u̇ᵀMu̇, strain ½ uᵀKu, the dissipated work of the step
-    that ends at the instant, ½ (u_k − u_{k−1})ᵀ (C_{k−1} u̇_{k−1} + C_k u̇_k), the energy of the
-    previous state under this instant's matrices, ½ u̇_{k−1}ᵀ M_k u̇_{k−1} + ½ u_{k−1}ᵀ K_k u_{k−1},
-    the energy of this state under the previous instant's matrices, and the relative residual
-    |M ü + C u̇ + K u − Q| / max(|M ü|, |C u̇|, |K u|, |Q|) of the equations of motion, and
-    the work of the loads over the step that ends at the instant, ½ (u_k − u_{k−1})ᵀ (Q_{k−1} +
-    Q_k) (the trapezoidal rule of :func:`elastokin.solve.newmark.energy_balance`).
-
-    K is K_e + K_G when ``axial`` (n_t, n_l, n_e) holds element forces (shape (0, 0, 0): no
-    geometric stiffness); the damping C = a M + b K_e is of the elastic stiffness. The shear
-    terms of a Timoshenko link (``sh_*``) and the springs of compliant joints
-    (``joint_band``) add to M and K as in :func:`newmark_steps`.
-    """
-    n_l, N = t.shape[1], scale_column.size
-    tk = np.empty((n_l, N))
-    sk = np.empty((n_l, N))
-    unit = np.ones((n_l, N))
-    n_terms = sh_M_band.shape[0]
-    tj = np.empty((n_l, N))
-    sj = np.empty((n_l, N))
-    extra = np.empty(U.shape[1])
-    geometric = axial.shape[0] > 0
-    sink = np.empty(U.shape[1])
-    n_t, n = U.shape
-    z = np.empty(N)
-    y = np.empty(N)
-    MV = np.empty(n)
-    MA = np.empty(n)
-    KU = np.empty(n)
-    KV = np.empty(n)
-    CV = np.empty(n)
-    tmp = np.empty(n)
-    terms = np.zeros((n_t, 7))
-    norms = np.empty(4)
-    for k in range(n_t):
-        T = transfer[k]
-        M0 = platform_mass[k]
-        _spread(t[k], scale_column, tk)
-        _spread(s[k], scale_column, sk)
-        _product(tk, order, M_band, free, tip, T, V[k], z, y, MV)
-        _platform(M0, V[k], MV)
-        _product(tk, order, M_band, free, tip, T, A[k], z, y, MA)
-        _platform(M0, A[k], MA)
-        _product(sk, order, K_band, free, tip, T, U[k], z, y, KU)
-        for j in range(n_terms):
-            _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
-            _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
-            _product(tj, order, sh_M_band[j], free, tip, T, V[k], z, y, extra)
-            MV += extra
-            _product(tj, order, sh_M_band[j], free, tip, T, A[k], z, y, extra)
-            MA += extra
-            _product(sj, order, sh_K_band[j], free, tip, T, U[k], z, y, extra)
-            KU += extra
-        for j in range(joint_band.shape[0]):
-            _product(unit, order, joint_band[j], free, tip, T, U[k], z, y, extra)
-            KU += extra
-        if geometric:
-            _geometric(axial[k], length[k], Gr, gexp, pos, free, tip, T, U[k], z, y, KU)
-        if ray_b != 0.0:
-            _product(sk, order, K_band, free, tip, T, V[k], z, y, KV)
-            for j in range(n_terms):
-                _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
-                _product(sj, order, sh_K_band[j], free, tip, T, V[k], z, y, extra)
-                KV += extra
-            for j in range(joint_band.shape[0]):
-                _product(unit, order, joint_band[j], free, tip, T, V[k], z, y, extra)
-                KV += extra
-        else:
-            KV[:] = 0.0
-        for i in range(n):
-            CV[i] = ray_a * MV[i] + ray_b * KV[i]
-        terms[k, 0] = 0.5 * _dot(V[k], MV)
-        terms[k, 1] = 0.5 * _dot(U[k], KU)
-        # dissipation: this instant's C u̇ enters the steps on either side of it
-        if k > 0:
-            work = 0.0
-            for i in range(n):
-                tmp[i] = U[k, i] - U[k - 1, i]
-                work += tmp[i] * (loads[k - 1, i] + loads[k, i])
-            terms[k, 2] += 0.5 * _dot(tmp, CV)
-            terms[k, 6] = 0.5 * work
-        if k + 1 < n_t:
-            for i in range(n):
-                tmp[i] = U[k + 1, i] - U[k, i]
-            terms[k + 1, 2] += 0.5 * _dot(tmp, CV)
-        # the previous and the next state under this instant's matrices: quadratic forms
-        if k > 0:
-            terms[k, 3] = 0.5 * (_quadratic(tk, order, M_band, free, tip, T, V[k - 1], z)
-                                 + _platform_quadratic(M0, V[k - 1])
-                                 + _quadratic(sk, order, K_band, free, tip, T, U[k - 1], z))
-            if geometric:
-                terms[k, 3] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free, tip,
-                                                T, U[k - 1], z, y, sink)
-            for j in range(n_terms):
-                _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
-                _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
-                terms[k, 3] += 0.5 * (
-                    _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k - 1], z)
-                    + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k - 1], z))
-            for j in range(joint_band.shape[0]):
-                terms[k, 3] += 0.5 * _quadratic(unit, order, joint_band[j], free, tip, T,
-                                                U[k - 1], z)
-        if k + 1 < n_t:
-            terms[k + 1, 4] = 0.5 * (_quadratic(tk, order, M_band, free, tip, T, V[k + 1], z)
-                                     + _platform_quadratic(M0, V[k + 1])
-                                     + _quadratic(sk, order, K_band, free, tip, T, U[k + 1], z))
-            if geometric:
-                terms[k + 1, 4] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free,
-                                                    tip, T, U[k + 1], z, y, sink)
-            for j in range(n_terms):
-                _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
-                _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
-                terms[k + 1, 4] += 0.5 * (
-                    _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k + 1], z)
-                    + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k + 1], z))
-            for j in range(joint_band.shape[0]):
-                terms[k + 1, 4] += 0.5 * _quadratic(unit, order, joint_band[j], free, tip, T,
-                                                    U[k + 1], z)
-        r2 = 0.0
-        norms[:] = 0.0
-        for i in range(n):
-            q = loads[k, i]
-            r = MA[i] + CV[i] + KU[i] - q
-            r2 += r * r
-            norms[0] += MA[i] * MA[i]
-            norms[1] += CV[i] * CV[i]
-            norms[2] += KU[i] * KU[i]
-            norms[3] += q * q
-        scale = max(np.sqrt(norms.max()), np.finfo(np.float64).tiny)
-        terms[k, 5] = np.sqrt(r2) / scale
-    return terms
 
 
 def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0, v0, a0, *,
@@ -446,29 +235,3 @@ def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0,
         if progress is not None:
             progress(last)
     return NewmarkResult(U, V, A)
-
-
-def energy_balance_trajectory(asm: SystemAssembler, history: NewmarkResult, loads: np.ndarray,
-                              damping: Rayleigh | None = None) -> EnergyBalance:
-    """:func:`elastokin.solve.newmark.energy_balance` of a history of ``asm``, from one compiled
-    pass (:func:`energy_terms`); equal to it to round-off."""
-    arr = asm.kernel_arrays
-    U, V, A = history.displacement, history.velocity, history.acceleration
-    ray_a, ray_b = (0.0, 0.0) if damping is None else (float(damping.a), float(damping.b))
-    terms = energy_terms(U, V, A, np.ascontiguousarray(loads, dtype=float), arr.t, arr.s,
-                         arr.scale_column, arr.order, arr.M_band, arr.K_band, arr.free,
-                         arr.tip, arr.transfer, arr.platform_mass, ray_a, ray_b, arr.axial_force, arr.element_length,
-                         arr.Gr, arr.geometric_exponent, arr.element_position,
-                         arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass,
-                         arr.shear_root_stiffness, arr.shear_plane, arr.joint_band)
-    kinetic, strain = terms[:, 0], terms[:, 1]
-    external = np.cumsum(terms[:, 6])
-    dissipated = np.cumsum(terms[:, 2])
-    energy = kinetic + strain
-    step_work = 0.5 * ((terms[:, 3] - np.concatenate([[energy[0]], energy[:-1]]))
-                       + (energy - terms[:, 4]))
-    step_work[0] = 0.0
-    parametric = np.cumsum(step_work)
-    residual = energy - energy[0] - (external - dissipated + parametric)
-    return EnergyBalance(kinetic, strain, external, dissipated, parametric, residual,
-                         terms[:, 5].copy())
