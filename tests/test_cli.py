@@ -87,8 +87,8 @@ def test_python_dash_m_elastokin_is_the_command_line():
     assert proc.returncode == 0 and proc.stdout.strip() == "elastokin 0.1.0"
 
 
-PHASES = ("kinematics and structure", "modes at", "integration", "energy balance",
-          "strains and stresses", "writing")
+PHASES = ("kinematics and structure", "modes at",
+          "integration, energy balance, strains and stresses", "writing")
 
 
 def test_verbose_reports_every_phase_and_quiet_only_warnings(tmp_path, capsys):

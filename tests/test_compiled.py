@@ -50,3 +50,45 @@ def test_compiled_trajectory_equals_the_step_by_step_path(overrides, damped, ene
     _, steps, _ = compiled_vs_step_by_step(case, asm, damping, energy_rtol, block=7)
     n_steps = case.integration.n_steps(case.trajectory.duration)
     assert steps[-1] == n_steps and steps == sorted(steps)      # progress in blocks of 7
+
+
+@pytest.mark.parametrize("overrides", [
+    (), ("model.geometric_stiffness=true",),
+    ("discretization.element=hermite3", "model.shear_deformation=true", *JOINTS)])
+@pytest.mark.parametrize("block", [1, 7, 10000])
+def test_the_path_marched_in_blocks_equals_the_whole_history_passes(overrides, block):
+    # the same kernels in the same order on a sliding window of states: the same numbers as
+    # integrate_trajectory + energy_balance_trajectory + stress_history on whole histories
+    # (themselves checked against the step-by-step path above), to the last bit
+    from elastokin.solve.compiled import integrate_trajectory
+    from elastokin.solve.energy_pass import energy_balance_trajectory
+    from elastokin.solve.marching import march
+    from elastokin.solve.stress import stress_history
+
+    case, asm = _system(overrides)
+    damping = Rayleigh(3.0, 2e-5)
+    integ = case.integration
+    u0, v0, a0 = solver.quasi_static_start(case, asm.n_dof)
+    loads = asm.loads()
+    whole = integrate_trajectory(asm, loads, integ.time_step, u0, v0, a0, beta=integ.beta,
+                                 gamma=integ.gamma, damping=damping)
+    balance = energy_balance_trajectory(asm, whole, loads, damping)
+    n_t = loads.shape[0]
+    moduli = {"E": 2.1e11, "G": 8e10, "r": 0.02}
+    sigma, least = stress_history(asm, whole.displacement, np.arange(n_t), **moduli)
+    done = []
+    path = march(asm, integ.time_step, u0, v0, a0, beta=integ.beta, gamma=integ.gamma,
+                 damping=damping, keep=[0, 5, n_t - 1], progress=done.append, block=block,
+                 **moduli)
+    for got, want in ((path.platform.displacement, whole.displacement),
+                      (path.platform.velocity, whole.velocity),
+                      (path.platform.acceleration, whole.acceleration)):
+        np.testing.assert_array_equal(got, want[:, :6])
+    for name in ("kinetic", "strain", "external_work", "dissipated", "parametric_work",
+                 "residual", "equation_residual"):
+        np.testing.assert_array_equal(getattr(path.balance, name), getattr(balance, name))
+    np.testing.assert_array_equal(path.equivalent_stress, sigma)
+    np.testing.assert_array_equal(path.least_axial_strain, least)
+    np.testing.assert_array_equal(path.kept_steps, [0, 5, n_t - 1])
+    np.testing.assert_array_equal(path.kept_states, whole.displacement[[0, 5, n_t - 1]])
+    assert done[-1] == n_t - 1 and done == sorted(done)

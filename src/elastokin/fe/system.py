@@ -266,21 +266,22 @@ class SystemAssembler:
         return rows_applied(X, link.recovery[which] if A is None else A,
                             lambda: link.sparse[which], _DENSE_PRODUCT_LIMIT)
 
-    def loads(self, block: int = 2048) -> np.ndarray:
-        """Q_q at every instant, (n_t, n_dof), batched ``block`` instants at a time, so that
-        the temporaries stay small (see :meth:`load`)."""
-        n_t = len(self._t_node)
-        out = np.empty((n_t, self.n_dof))
-        for first in range(0, n_t, block):
-            k = slice(first, min(first + block, n_t))
+    def loads(self, block: int = 2048, instants: slice = slice(None)) -> np.ndarray:
+        """Q_q at every instant (or at a slice of ``instants``), (n_t, n_dof), batched
+        ``block`` instants at a time, so that the temporaries stay small (see :meth:`load`)."""
+        start, stop, _ = instants.indices(len(self._t_node))
+        out = np.empty((max(stop - start, 0), self.n_dof))
+        for first in range(start, stop, block):
+            k = slice(first, min(first + block, stop))
+            rows = slice(k.start - start, k.stop - start)
             t, g = self.link.tiled(self._t_node[k]), self.structure.link_load_field[k]
             F = t * self._through("M", t * g)
             for j in range(self.n_terms):
                 tj = self.term_scales(j, k)[0]
                 F += tj * ((tj * g) @ self.link.shear.M_terms[j].T)
-            out[k, :6] = self.structure.platform_load[k] + np.einsum(
+            out[rows, :6] = self.structure.platform_load[k] + np.einsum(
                 "tkai,tka->ti", self.structure.transfer[k], F[:, :, self.link.tip])
-            out[k, 6:] = F[:, :, self.link.free].reshape(len(F), -1)
+            out[rows, 6:] = F[:, :, self.link.free].reshape(len(F), -1)
         return out
 
     def step(self, k: int, damping=None, load: np.ndarray | None = None) -> KedStep:

@@ -25,11 +25,9 @@ from ..model.config import Case
 from ..model.materials import Material, Section
 from ..model.motion import limb_kinematics, nominal_motion
 from ..model.spatial import cross
-from .compiled import integrate_trajectory
-from .energy_pass import energy_balance_trajectory
+from .marching import march
 from .modal import natural_frequencies
 from .newmark import EnergyBalance, Rayleigh, initial_acceleration
-from .stress import stress_history
 
 
 @dataclass(frozen=True, eq=False)
@@ -230,27 +228,22 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     damping = Rayleigh(a, b) if (a != 0 or b != 0) else None
 
     n = assembler.n_dof
-    loads = assembler.loads()
-
     if integ.initial_state == "static":
         u0, v0, a0 = quasi_static_start(case, n)
     else:
         u0, v0 = np.zeros(n), np.zeros(n)
-        a0 = initial_acceleration(assembler.step(0, damping, loads[0]), u0, v0)
-    # the whole trajectory in one compiled loop, and its energy balance in one compiled pass
-    with phase(f"{case.name}: integration ({n} DOF)"):
-        history = integrate_trajectory(assembler, loads, integ.time_step, u0, v0, a0,
-                                       beta=integ.beta, gamma=integ.gamma, damping=damping,
-                                       progress=progress)
-    steps = np.arange(n_steps + 1)
-    with phase(f"{case.name}: energy balance"):
-        balance = energy_balance_trajectory(assembler, history, loads, damping)
-    with phase(f"{case.name}: strains and stresses"):
-        sigma, least_axial = stress_history(
-            assembler, history.displacement, steps, E=mech.link_material.youngs_modulus,
-            G=mech.link_material.shear_modulus, r=mech.section.radius,
-            formula=case.stress_formula)
-    ratio = buckling_ratio(case, least_axial, kin.length - mech.cylinder_length)
+        a0 = initial_acceleration(assembler.step(0, damping), u0, v0)
+    kept = (centre_line_steps(n_steps + 1, case.output.centre_line_every)
+            if case.output.centre_line_every else ())
+    # the whole trajectory in compiled loops, marched in blocks of instants: loads, steps,
+    # energy terms and stresses of a block at a time (only the outputs grow with the path)
+    with phase(f"{case.name}: integration, energy balance, strains and stresses ({n} DOF)"):
+        path = march(assembler, integ.time_step, u0, v0, a0, beta=integ.beta,
+                     gamma=integ.gamma, damping=damping, E=mech.link_material.youngs_modulus,
+                     G=mech.link_material.shear_modulus, r=mech.section.radius,
+                     formula=case.stress_formula, keep=kept, progress=progress)
+    history, balance, sigma = path.platform, path.balance, path.equivalent_stress
+    ratio = buckling_ratio(case, path.least_axial_strain, kin.length - mech.cylinder_length)
     notes = validity_warnings(case, history.displacement, kin.length - mech.cylinder_length,
                               ratio, time)
     for note in notes:
@@ -258,8 +251,7 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     actuator, constraint = rigid_actuator_forces(case, poses, kin)
     centre_lines = None
     if case.output.centre_line_every:
-        centre_lines = centre_lines_at(case, assembler, kin, history.displacement,
-                                       case.output.centre_line_every)
+        centre_lines = centre_lines_at(case, assembler, kin, path.kept_steps, path.kept_states)
     return CaseResult(
         time=time,
         platform_position=poses.position,
@@ -285,17 +277,21 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     )
 
 
-def centre_lines_at(case: Case, assembler: SystemAssembler, kin, displacement: np.ndarray,
-                    every: int) -> dict:
+def centre_line_steps(n_t: int, every: int) -> np.ndarray:
+    """The steps whose centre lines a case keeps: every ``every``-th of ``n_t`` and the last."""
+    return np.unique(np.r_[np.arange(0, n_t, every), n_t - 1])
+
+
+def centre_lines_at(case: Case, assembler: SystemAssembler, kin, steps: np.ndarray,
+                    states: np.ndarray) -> dict:
     """The links' undeformed centre lines and their elastic displacement (fixed frame, m) at
-    every ``every``-th step and the last: ``step`` (n_k,), ``centre_line`` and ``deflection``
-    (n_k, n_l, n_s, 3), ``cylinder_exit`` (n_k, n_l, 3)."""
-    n_t = displacement.shape[0]
-    steps = np.unique(np.r_[np.arange(0, n_t, every), n_t - 1])
+    ``steps`` (:func:`centre_line_steps`) of the system's displacement ``states`` (n_k, n_dof):
+    ``step`` (n_k,), ``centre_line`` and ``deflection`` (n_k, n_l, n_s, 3), ``cylinder_exit``
+    (n_k, n_l, 3)."""
     l_o = case.mechanism.cylinder_length
     exposed = kin.length[steps] - l_o
     along = l_o + exposed[..., None] * assembler.link.station_fraction
     line = (case.mechanism.base_points[None, :, None]
             + along[..., None] * kin.direction[steps][:, :, None])
     return {"step": steps, "centre_line": line, "cylinder_exit": line[:, :, 0],
-            "deflection": station_deflection(assembler, displacement[steps], steps)}
+            "deflection": station_deflection(assembler, states, steps)}

@@ -27,12 +27,13 @@ from .newmark import NewmarkResult, Rayleigh
 
 
 @njit(cache=True)
-def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers, stack, n_f, w,
-                  transfer, platform_mass, t, s, scale_column, order, M_band, K_band, free,
-                  tip, c, c_mass, ray_a, ray_b, sh_M_band, sh_K_band, sh_root_m, sh_root_s,
-                  sh_plane, joint_band):
+def newmark_steps(first, last, U, V, A, loads, offset, length_powers, weights_of_powers, stack,
+                  n_f, w, transfer, platform_mass, t, s, scale_column, order, M_band, K_band,
+                  free, tip, c, c_mass, ray_a, ray_b, sh_M_band, sh_K_band, sh_root_m,
+                  sh_root_s, sh_plane, joint_band):
     """Steps ``first`` … ``last − 1`` → ``first + 1`` … ``last`` of the Newmark integration of
-    the KED system, in place in U, V, A (n_t, n_dof), from the state in row ``first``.
+    the KED system, in place in U, V, A, from the state of instant ``first``: row k − ``offset``
+    of U, V, A and of the ``loads`` holds instant k (offset 0: whole histories (n_t, n_dof)).
 
     ``c`` holds a_0 … a_5, dt (1 − γ), dt γ; ``weights_of_powers`` (P,) the weights of the
     stiffness and mass powers in K̂; ``c_mass`` the weight of M_q in K̂ (for the platform's
@@ -59,9 +60,9 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
     xm = np.empty(n)
     xd = np.empty(n)
     inertia = np.empty(n)
-    u = U[first].copy()
-    v = V[first].copy()
-    a = A[first].copy()
+    u = U[first - offset].copy()
+    v = V[first - offset].copy()
+    a = A[first - offset].copy()
     for k in range(first + 1, last + 1):
         _spread(t[k], scale_column, tk)
         _spread(s[k], scale_column, sk)
@@ -90,7 +91,7 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
             _product(unit, order, joint_band[j], free, tip, transfer[k], xd, zj, yj, spring)
             for i in range(n):
                 y[i] += ray_b * spring[i]
-        rhs = loads[k] + y
+        rhs = loads[k - offset] + y
         x, status = arrow_factor_solve(head, coupling, band, rhs)
         if status:
             return k, status
@@ -99,9 +100,9 @@ def newmark_steps(first, last, U, V, A, loads, length_powers, weights_of_powers,
             v[i] = v[i] + (c[6] * a[i] + c[7] * a_new)
             u[i] = x[i]
             a[i] = a_new
-        U[k] = u
-        V[k] = v
-        A[k] = a
+        U[k - offset] = u
+        V[k - offset] = v
+        A[k - offset] = a
     return 0, 0
 
 
@@ -205,33 +206,56 @@ def integrate_trajectory(asm: SystemAssembler, loads: np.ndarray, dt: float, u0,
     SingularConfigurationError
         K̂ is not positive definite at some step.
     """
-    arr = asm.kernel_arrays
     n_t, n = loads.shape
-    c = np.array([1 / (beta * dt**2), gamma / (beta * dt), 1 / (beta * dt),
-                  1 / (2 * beta) - 1, gamma / beta - 1, dt * (gamma / (2 * beta) - 1),
-                  dt * (1 - gamma), dt * gamma])
-    ray_a, ray_b = (0.0, 0.0) if damping is None else (float(damping.a), float(damping.b))
-    c_mass, c_stiffness = c[0] + c[1] * ray_a, 1.0 + c[1] * ray_b
-    weights_of_powers = c_stiffness + (c_mass - c_stiffness) * arr.is_mass
-    if arr.axial_force.shape[0] > 0:
-        # the geometric stiffness is not in the Rayleigh damping (C = a M + b K_e)
-        weights_of_powers = np.where(arr.is_geometric > 0, 1.0, weights_of_powers)
+    steps = NewmarkSteps(asm, dt, beta, gamma, damping)
     U = np.empty((n_t, n))
     V, A = np.empty_like(U), np.empty_like(U)
     U[0], V[0], A[0] = u0, v0, a0
     loads = np.ascontiguousarray(loads, dtype=float)
     for first in range(0, n_t - 1, block):
         last = min(first + block, n_t - 1)
+        steps.run(first, last, U, V, A, loads, 0)
+        if progress is not None:
+            progress(last)
+    return NewmarkResult(U, V, A)
+
+
+class NewmarkSteps:
+    """The compiled Newmark steps of an assembler (:func:`newmark_steps`) with the constants of
+    a time step, Newmark parameters and damping computed once."""
+
+    def __init__(self, asm: SystemAssembler, dt: float, beta: float, gamma: float,
+                 damping: Rayleigh | None):
+        arr = self.arrays = asm.kernel_arrays
+        self.c = np.array([1 / (beta * dt**2), gamma / (beta * dt), 1 / (beta * dt),
+                           1 / (2 * beta) - 1, gamma / beta - 1, dt * (gamma / (2 * beta) - 1),
+                           dt * (1 - gamma), dt * gamma])
+        self.ray_a, self.ray_b = ((0.0, 0.0) if damping is None
+                                  else (float(damping.a), float(damping.b)))
+        self.c_mass = self.c[0] + self.c[1] * self.ray_a
+        c_stiffness = 1.0 + self.c[1] * self.ray_b
+        weights = c_stiffness + (self.c_mass - c_stiffness) * arr.is_mass
+        if arr.axial_force.shape[0] > 0:
+            # the geometric stiffness is not in the Rayleigh damping (C = a M + b K_e)
+            weights = np.where(arr.is_geometric > 0, 1.0, weights)
+        self.weights_of_powers = weights
+
+    def run(self, first: int, last: int, U, V, A, loads, offset: int) -> None:
+        """Instants ``first`` + 1 … ``last`` from ``first``, in place (rows k − ``offset``).
+
+        Raises
+        ------
+        SingularConfigurationError
+            K̂ is not positive definite at some step.
+        """
+        arr = self.arrays
         step, status = newmark_steps(
-            first, last, U, V, A, loads, arr.length_powers, weights_of_powers, arr.stack,
-            arr.n_f, arr.w, arr.transfer, arr.platform_mass, arr.t, arr.s, arr.scale_column,
-            arr.order, arr.M_band, arr.K_band, arr.free, arr.tip, c, c_mass, ray_a, ray_b,
-            arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass, arr.shear_root_stiffness,
-            arr.shear_plane, arr.joint_band)
+            first, last, U, V, A, loads, offset, arr.length_powers, self.weights_of_powers,
+            arr.stack, arr.n_f, arr.w, arr.transfer, arr.platform_mass, arr.t, arr.s,
+            arr.scale_column, arr.order, arr.M_band, arr.K_band, arr.free, arr.tip, self.c,
+            self.c_mass, self.ray_a, self.ray_b, arr.shear_M_band, arr.shear_K_band,
+            arr.shear_root_mass, arr.shear_root_stiffness, arr.shear_plane, arr.joint_band)
         if status:
             raise SingularConfigurationError(
                 f"the system matrix is not positive definite at step {step} (pivot "
                 f"{status - 1}): singular configuration")
-        if progress is not None:
-            progress(last)
-    return NewmarkResult(U, V, A)

@@ -70,12 +70,16 @@ def _two_products_two_quadratics(scale, order, band, free, tip, T, xa, xb, xp, x
 
 
 @njit(cache=True)
-def energy_terms(U, V, A, loads, t, s, scale_column, order, M_band, K_band, free, tip, transfer,
-                 platform_mass, ray_a, ray_b, axial, length, Gr, gexp, pos, sh_M_band,
-                 sh_K_band, sh_root_m, sh_root_s, sh_plane, joint_band):
-    """The per-instant terms of the energy balance in one pass over the history.
+def energy_terms(U, V, A, loads, offset, k_first, k_last, terms, t, s, scale_column, order,
+                 M_band, K_band, free, tip, transfer, platform_mass, ray_a, ray_b, axial, length,
+                 Gr, gexp, pos, sh_M_band, sh_K_band, sh_root_m, sh_root_s, sh_plane,
+                 joint_band):
+    """The per-instant terms of the energy balance of instants ``k_first`` … ``k_last − 1``,
+    added into ``terms`` (n_t, 7) (an instant adds to its own row and to the next one's):
+    row k − ``offset`` of U, V, A and the ``loads`` holds instant k, and those of k − 1 and
+    k + 1 must be there (offset 0 and all instants: one pass over whole histories).
 
-    Returns ``terms`` (n_t, 7): kinetic ½ u̇ᵀMu̇, strain ½ uᵀKu, the dissipated work of the step
+    The columns of ``terms``: kinetic ½ u̇ᵀMu̇, strain ½ uᵀKu, the dissipated work of the step
     that ends at the instant, ½ (u_k − u_{k−1})ᵀ (C_{k−1} u̇_{k−1} + C_k u̇_k), the energy of the
     previous state under this instant's matrices, ½ u̇_{k−1}ᵀ M_k u̇_{k−1} + ½ u_{k−1}ᵀ K_k u_{k−1},
     the energy of this state under the previous instant's matrices, and the relative residual
@@ -98,7 +102,7 @@ def energy_terms(U, V, A, loads, t, s, scale_column, order, M_band, K_band, free
     extra = np.empty(U.shape[1])
     geometric = axial.shape[0] > 0
     sink = np.empty(U.shape[1])
-    n_t, n = U.shape
+    n_t, n = terms.shape[0], U.shape[1]
     z = np.empty(N)
     y = np.empty(N)
     MV = np.empty(n)
@@ -107,99 +111,99 @@ def energy_terms(U, V, A, loads, t, s, scale_column, order, M_band, K_band, free
     KV = np.empty(n)
     CV = np.empty(n)
     tmp = np.empty(n)
-    terms = np.zeros((n_t, 7))
     norms = np.empty(4)
     Z = np.empty((4, N))
     Y = np.empty((2, N))
-    for k in range(n_t):
+    for k in range(k_first, k_last):
         T = transfer[k]
         M0 = platform_mass[k]
         _spread(t[k], scale_column, tk)
         _spread(s[k], scale_column, sk)
         # the neighbours (this instant itself at the ends, where their forms are not used)
-        before = k - 1 if k > 0 else k
-        after = k + 1 if k + 1 < n_t else k
+        row = k - offset                             # the instant's row in U, V, A, loads
+        r_before = row - 1 if k > 0 else row
+        r_after = row + 1 if k + 1 < n_t else row
         mass_before, mass_after = _two_products_two_quadratics(
-            tk, order, M_band, free, tip, T, V[k], A[k], V[before], V[after], Z, Y, MV, MA)
-        _platform(M0, V[k], MV)
-        _platform(M0, A[k], MA)
+            tk, order, M_band, free, tip, T, V[row], A[row], V[r_before], V[r_after], Z, Y, MV, MA)
+        _platform(M0, V[row], MV)
+        _platform(M0, A[row], MA)
         stiff_before, stiff_after = _two_products_two_quadratics(
-            sk, order, K_band, free, tip, T, U[k], V[k], U[before], U[after], Z, Y, KU, KV)
+            sk, order, K_band, free, tip, T, U[row], V[row], U[r_before], U[r_after], Z, Y, KU, KV)
         for j in range(n_terms):
             _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
             _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
-            _product(tj, order, sh_M_band[j], free, tip, T, V[k], z, y, extra)
+            _product(tj, order, sh_M_band[j], free, tip, T, V[row], z, y, extra)
             MV += extra
-            _product(tj, order, sh_M_band[j], free, tip, T, A[k], z, y, extra)
+            _product(tj, order, sh_M_band[j], free, tip, T, A[row], z, y, extra)
             MA += extra
-            _product(sj, order, sh_K_band[j], free, tip, T, U[k], z, y, extra)
+            _product(sj, order, sh_K_band[j], free, tip, T, U[row], z, y, extra)
             KU += extra
         for j in range(joint_band.shape[0]):
-            _product(unit, order, joint_band[j], free, tip, T, U[k], z, y, extra)
+            _product(unit, order, joint_band[j], free, tip, T, U[row], z, y, extra)
             KU += extra
         if geometric:
-            _geometric(axial[k], length[k], Gr, gexp, pos, free, tip, T, U[k], z, y, KU)
+            _geometric(axial[k], length[k], Gr, gexp, pos, free, tip, T, U[row], z, y, KU)
         if ray_b != 0.0:
             for j in range(n_terms):
                 _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
-                _product(sj, order, sh_K_band[j], free, tip, T, V[k], z, y, extra)
+                _product(sj, order, sh_K_band[j], free, tip, T, V[row], z, y, extra)
                 KV += extra
             for j in range(joint_band.shape[0]):
-                _product(unit, order, joint_band[j], free, tip, T, V[k], z, y, extra)
+                _product(unit, order, joint_band[j], free, tip, T, V[row], z, y, extra)
                 KV += extra
         else:
             KV[:] = 0.0
         for i in range(n):
             CV[i] = ray_a * MV[i] + ray_b * KV[i]
-        terms[k, 0] = 0.5 * _dot(V[k], MV)
-        terms[k, 1] = 0.5 * _dot(U[k], KU)
+        terms[k, 0] = 0.5 * _dot(V[row], MV)
+        terms[k, 1] = 0.5 * _dot(U[row], KU)
         # dissipation: this instant's C u̇ enters the steps on either side of it
         if k > 0:
             work = 0.0
             for i in range(n):
-                tmp[i] = U[k, i] - U[k - 1, i]
-                work += tmp[i] * (loads[k - 1, i] + loads[k, i])
+                tmp[i] = U[row, i] - U[row - 1, i]
+                work += tmp[i] * (loads[row - 1, i] + loads[row, i])
             terms[k, 2] += 0.5 * _dot(tmp, CV)
             terms[k, 6] = 0.5 * work
         if k + 1 < n_t:
             for i in range(n):
-                tmp[i] = U[k + 1, i] - U[k, i]
+                tmp[i] = U[row + 1, i] - U[row, i]
             terms[k + 1, 2] += 0.5 * _dot(tmp, CV)
         # the previous and the next state under this instant's matrices: quadratic forms
         if k > 0:
-            terms[k, 3] = 0.5 * (mass_before + _platform_quadratic(M0, V[k - 1])
+            terms[k, 3] = 0.5 * (mass_before + _platform_quadratic(M0, V[row - 1])
                                  + stiff_before)
             if geometric:
                 terms[k, 3] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free, tip,
-                                                T, U[k - 1], z, y, sink)
+                                                T, U[row - 1], z, y, sink)
             for j in range(n_terms):
                 _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
                 _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
                 terms[k, 3] += 0.5 * (
-                    _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k - 1], z)
-                    + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k - 1], z))
+                    _quadratic(tj, order, sh_M_band[j], free, tip, T, V[row - 1], z)
+                    + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[row - 1], z))
             for j in range(joint_band.shape[0]):
                 terms[k, 3] += 0.5 * _quadratic(unit, order, joint_band[j], free, tip, T,
-                                                U[k - 1], z)
+                                                U[row - 1], z)
         if k + 1 < n_t:
-            terms[k + 1, 4] = 0.5 * (mass_after + _platform_quadratic(M0, V[k + 1])
+            terms[k + 1, 4] = 0.5 * (mass_after + _platform_quadratic(M0, V[row + 1])
                                      + stiff_after)
             if geometric:
                 terms[k + 1, 4] += 0.5 * _geometric(axial[k], length[k], Gr, gexp, pos, free,
-                                                    tip, T, U[k + 1], z, y, sink)
+                                                    tip, T, U[row + 1], z, y, sink)
             for j in range(n_terms):
                 _term_scale(tk, sh_root_m[k], j, sh_plane, tj)
                 _term_scale(sk, sh_root_s[k], j, sh_plane, sj)
                 terms[k + 1, 4] += 0.5 * (
-                    _quadratic(tj, order, sh_M_band[j], free, tip, T, V[k + 1], z)
-                    + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[k + 1], z))
+                    _quadratic(tj, order, sh_M_band[j], free, tip, T, V[row + 1], z)
+                    + _quadratic(sj, order, sh_K_band[j], free, tip, T, U[row + 1], z))
             for j in range(joint_band.shape[0]):
                 terms[k + 1, 4] += 0.5 * _quadratic(unit, order, joint_band[j], free, tip, T,
-                                                    U[k + 1], z)
+                                                    U[row + 1], z)
         r2 = 0.0
         norms[:] = 0.0
         for i in range(n):
-            q = loads[k, i]
+            q = loads[row, i]
             r = MA[i] + CV[i] + KU[i] - q
             r2 += r * r
             norms[0] += MA[i] * MA[i]
@@ -283,16 +287,31 @@ def energy_balance_trajectory(asm: SystemAssembler, history: NewmarkResult, load
                               damping: Rayleigh | None = None) -> EnergyBalance:
     """:func:`elastokin.solve.newmark.energy_balance` of a history of ``asm``, from one compiled
     pass (:func:`energy_terms`); equal to it to round-off."""
-    arr = asm.kernel_arrays
     U, V, A = history.displacement, history.velocity, history.acceleration
+    terms = np.zeros((U.shape[0], 7))
+    add_energy_terms(asm, damping, U, V, A, loads, 0, 0, U.shape[0], terms)
+    return balance_of_terms(terms)
+
+
+def add_energy_terms(asm: SystemAssembler, damping: Rayleigh | None, U, V, A, loads,
+                     offset: int, k_first: int, k_last: int, terms: np.ndarray) -> None:
+    """:func:`energy_terms` of instants ``k_first`` … ``k_last − 1`` of ``asm`` into
+    ``terms``, from rows k − ``offset`` of U, V, A and ``loads``."""
+    arr = asm.kernel_arrays
     ray_a, ray_b = (0.0, 0.0) if damping is None else (float(damping.a), float(damping.b))
-    terms = energy_terms(U, V, A, np.ascontiguousarray(loads, dtype=float), arr.t, arr.s,
-                         arr.scale_column, arr.order, arr.M_band, arr.K_band, arr.free,
-                         arr.tip, arr.transfer, arr.platform_mass, ray_a, ray_b, arr.axial_force, arr.element_length,
-                         arr.Gr, arr.geometric_exponent, arr.element_position,
-                         arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass,
-                         arr.shear_root_stiffness, arr.shear_plane, arr.joint_band)
-    kinetic, strain = terms[:, 0], terms[:, 1]
+    energy_terms(U, V, A, np.ascontiguousarray(loads, dtype=float), offset, k_first, k_last,
+                 terms, arr.t, arr.s, arr.scale_column, arr.order, arr.M_band, arr.K_band,
+                 arr.free, arr.tip, arr.transfer, arr.platform_mass, ray_a, ray_b,
+                 arr.axial_force, arr.element_length, arr.Gr, arr.geometric_exponent,
+                 arr.element_position, arr.shear_M_band, arr.shear_K_band, arr.shear_root_mass,
+                 arr.shear_root_stiffness, arr.shear_plane, arr.joint_band)
+
+
+def balance_of_terms(terms: np.ndarray) -> EnergyBalance:
+    """The energy balance from the per-instant terms of :func:`energy_terms` (n_t, 7): the
+    works summed along the path, the parametric work by the trapezoidal rule of the two
+    frozen-state energies of each step."""
+    kinetic, strain = terms[:, 0].copy(), terms[:, 1].copy()
     external = np.cumsum(terms[:, 6])
     dissipated = np.cumsum(terms[:, 2])
     energy = kinetic + strain

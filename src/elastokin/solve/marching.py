@@ -1,0 +1,128 @@
+"""The trajectory of a case marched in blocks of instants: the loads, the Newmark steps
+(:class:`~elastokin.solve.compiled.NewmarkSteps`), the energy terms
+(:func:`~elastokin.solve.energy_pass.add_energy_terms`) and the stresses
+(:func:`~elastokin.solve.stress.stress_history`) of one block at a time.
+
+Only the outputs grow with the path: the platform's error, the stresses, the energy terms and
+the states asked for (``keep``). The full states of the system live in a window of the
+block's instants and the two before it, which the next block reuses. The arithmetic is that
+of the whole-history functions, in the same order, so the results are the same to the last
+bit (tests/test_compiled.py). Fresh memory is slow to touch on some machines (9 ms/MB
+measured on a virtual machine); a 30,000-step path kept 123 MB of states and 41 MB of loads
+before.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..fe.system import SystemAssembler
+from .compiled import NewmarkSteps
+from .energy_pass import add_energy_terms, balance_of_terms
+from .newmark import EnergyBalance, NewmarkResult, Rayleigh
+from .stress import StressFormula, stress_history
+
+
+@dataclass(frozen=True)
+class MarchedPath:
+    """What :func:`march` keeps of a trajectory of n_t instants.
+
+    ``platform`` the histories of the platform's six DOF h_0 (its error from the nominal
+    pose: m and rad, and their rates), each (n_t, 6); ``balance`` the energy balance;
+    ``equivalent_stress`` (n_t, n_l, n_s), Pa; ``least_axial_strain`` (n_t, n_l), each link's
+    least u′ over its stations; ``kept_steps`` (n_k,) and ``kept_states`` (n_k, n_dof) the
+    full displacement vectors at the instants asked for.
+    """
+
+    platform: NewmarkResult
+    balance: EnergyBalance
+    equivalent_stress: np.ndarray
+    least_axial_strain: np.ndarray
+    kept_steps: np.ndarray
+    kept_states: np.ndarray
+
+
+def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: float,
+          damping: Rayleigh | None, E: float, G: float, r: float,
+          formula: StressFormula = "exact", keep=(),
+          progress: Callable[[int], None] | None = None, block: int = 2048) -> MarchedPath:
+    """Integrate the KED system of ``asm`` over every instant of its history and reduce it as
+    it goes: the same results as :func:`~elastokin.solve.compiled.integrate_trajectory`,
+    :func:`~elastokin.solve.energy_pass.energy_balance_trajectory` and
+    :func:`~elastokin.solve.stress.stress_history` on the whole history.
+
+    Parameters
+    ----------
+    asm : SystemAssembler
+    dt : float
+        Time step, s.
+    u0, v0, a0 : array_like (n_dof,)
+        Initial state and acceleration.
+    beta, gamma : float
+        Newmark parameters.
+    damping : Rayleigh or None
+    E, G : float
+        Young's and shear moduli of the links, Pa.
+    r : float
+        Section radius, m.
+    formula : {"exact", "paper"}
+        The stress formula (:func:`~elastokin.solve.stress.equivalent_stress`).
+    keep : array_like of int
+        Instants whose full displacement vectors to keep.
+    progress : callable, optional
+        Called with the last instant done after each block.
+    block : int
+        Instants a block.
+
+    Raises
+    ------
+    SingularConfigurationError
+        K̂ is not positive definite at some step.
+    """
+    n_t, n = asm.structure.n_instants, asm.n_dof
+    steps = NewmarkSteps(asm, dt, beta, gamma, damping)
+    # the window: rows of instants origin … origin + block + 1
+    U, V, A, loads = (np.empty((block + 2, n)) for _ in range(4))
+    U[0], V[0], A[0] = u0, v0, a0
+    loads[0] = asm.loads(instants=slice(0, 1))[0]
+    platform = [np.empty((n_t, 6)) for _ in range(3)]
+    terms = np.zeros((n_t, 7))
+    n_l = asm.structure.element_length.shape[1]
+    sigma = np.empty((n_t, n_l, asm.link.station_fraction.size))
+    least_axial = np.empty((n_t, n_l))
+    keep = np.unique(np.asarray(keep, dtype=int))
+    kept = np.empty((keep.size, n))
+
+    origin, first = 0, 0
+    energy_from = reduced_from = 0           # the first instants not yet reduced
+    while True:
+        last = min(first + block, n_t - 1)
+        loads[first + 1 - origin:last + 1 - origin] = asm.loads(
+            instants=slice(first + 1, last + 1))
+        if last > first:
+            steps.run(first, last, U, V, A, loads, origin)
+        # an instant's energy terms need its neighbours: the last one waits for the next block
+        energy_to = last if last < n_t - 1 else n_t
+        add_energy_terms(asm, damping, U, V, A, loads, origin, energy_from, energy_to, terms)
+        rows = slice(reduced_from - origin, last + 1 - origin)
+        instants = np.arange(reduced_from, last + 1)
+        sigma[instants], least_axial[instants] = stress_history(
+            asm, U[rows], instants, E=E, G=G, r=r, formula=formula, block=block)
+        for history, states in zip(platform, (U, V, A)):
+            history[instants] = states[rows, :6]
+        here = (keep >= reduced_from) & (keep <= last)
+        kept[here] = U[keep[here] - origin]
+        energy_from, reduced_from = energy_to, last + 1
+        if progress is not None:
+            progress(last)
+        if last == n_t - 1:
+            break
+        # slide the window: the next block starts from `last`, whose energy needs `last − 1`
+        for states in (U, V, A, loads):
+            states[:2] = states[last - 1 - origin:last + 1 - origin]
+        origin, first = last - 1, last
+    return MarchedPath(NewmarkResult(*platform), balance_of_terms(terms), sigma, least_axial,
+                       keep, kept)
