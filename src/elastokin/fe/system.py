@@ -197,7 +197,8 @@ class SystemAssembler:
             element_position=geo.element_position,
             shear_M_band=c(sh_M, dtype=float), shear_K_band=c(sh_K, dtype=float),
             shear_root_mass=c(root_m, dtype=float), shear_root_stiffness=c(root_s, dtype=float),
-            shear_plane=c(plane, dtype=np.int64), joint_band=c(tables.joint_band, float))
+            # a writable copy: a read-only array is another type to numba, another compilation
+            shear_plane=np.array(plane, dtype=np.int64), joint_band=c(tables.joint_band, float))
 
     def scales(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Full-link mass and stiffness scale vectors (n_l, N) at instant k."""
