@@ -91,8 +91,16 @@ def material_rows(names) -> list[dict]:
              "source": known[n].source} for n in names if n in known]
 
 
+#: A report table lists at most this many cases; a longer one is summarised (the tables and
+#: datasets of ``results/`` keep every case). A table of a thousand cases is forty pages that
+#: no one reads, and WeasyPrint takes seconds a hundred rows to lay it out.
+TABLE_CASES = 30
+
+
 def _wide_table(rows, params: list[str], labels: dict, columns) -> dict:
-    """One table: a row per case, the parameter values then one column per indicator.
+    """One table: a row per case, the parameter values then one column per indicator; over
+    :data:`TABLE_CASES` cases, three rows instead: the smallest, median and largest value of
+    each column over the cases (``summary``: the number of cases).
 
     ``columns``: (header, quantity, statistic, limb, units); values shown with an SI prefix
     chosen per column (fractions in %).
@@ -109,6 +117,15 @@ def _wide_table(rows, params: list[str], labels: dict, columns) -> dict:
     head = [*(labels[p] for p in params)] or ["case"]
     head += [
         f"{h} ({scales[h][1].replace('^2', '²')})" if scales[h][1] else h for h, *_ in columns]
+    if len(cases) > TABLE_CASES:
+        body = []
+        for name, reduce in (("smallest", np.min), ("median", np.median), ("largest", np.max)):
+            cells = [name] + [""] * (max(len(params), 1) - 1)
+            for header, q, s, lb, _units in columns:
+                v = [value[c, q, s, lb] for c in cases if (c, q, s, lb) in value]
+                cells.append(f"{reduce(v) * scales[header][0]:.4g}" if v else "")
+            body.append({"case": name, "cells": cells})
+        return {"head": head, "rows": body, "summary": len(cases)}
     first_rows = rows.drop_duplicates("case").set_index("case")
     body = []
     for case in cases:
@@ -118,7 +135,7 @@ def _wide_table(rows, params: list[str], labels: dict, columns) -> dict:
             key = (case, q, s, lb)
             cells.append(f"{value[key] * scales[header][0]:.4g}" if key in value else "")
         body.append({"case": case, "cells": cells})
-    return {"head": head, "rows": body}
+    return {"head": head, "rows": body, "summary": 0}
 
 
 def indicator_tables(table, meta: dict) -> list[dict]:

@@ -9,7 +9,7 @@ import os
 from ...io.netcdf import read_dataset
 from ...quantities import format_quantity
 from ..validation_figures import VALIDATION_FIGURES
-from .tables import fmt, png_data_uri
+from .tables import TABLE_CASES, fmt, png_data_uri
 
 _ANALYSES = ("modal", "static gravity", "assembled matrices", "transient")
 
@@ -149,7 +149,20 @@ def convergence_tables(mesh, time_step) -> dict:
 
 
 def balance_tables(ds) -> dict:
-    """One row per case: energy residual, equation residual (steps ≥ 1), step-0 residual."""
+    """One row per case: energy residual, equation residual (steps ≥ 1), step-0 residual; of
+    more than :data:`~elastokin.present.report.tables.TABLE_CASES` cases the rows of the
+    cases nearest their tolerances (every failure among them first; ``shown`` of ``total``),
+    the verdict counts of all."""
+    def closeness(c) -> float:
+        tolerance = (ds["equation_tolerance"].sel(case=c) if "equation_tolerance" in ds
+                     else ds.attrs["equation_tolerance"])
+        return max(float(ds["relative_energy_residual"].sel(case=c))
+                   / ds.attrs["energy_tolerance"],
+                   float(ds["max_equation_residual"].sel(case=c)) / float(tolerance))
+
+    cases = list(ds["case"].values)
+    if len(cases) > TABLE_CASES:
+        cases = sorted(cases, key=closeness, reverse=True)[:TABLE_CASES]
     rows = [{"case": str(c),
              "time_step": format_quantity(float(ds["time_step"].sel(case=c)), "s"),
              "n_steps": int(ds["n_steps"].sel(case=c)),
@@ -161,9 +174,10 @@ def balance_tables(ds) -> dict:
              "first": _sci(ds["first_step_equation_residual"].sel(case=c)),
              "energy_verdict": str(ds["energy_verdict"].sel(case=c).values),
              "equation_verdict": str(ds["equation_verdict"].sel(case=c).values)}
-            for c in ds["case"].values]
-    verdicts = [r["energy_verdict"] for r in rows] + [r["equation_verdict"] for r in rows]
-    return {"rows": rows, "energy_tolerance": f"{ds.attrs['energy_tolerance']:.0e}",
+            for c in cases]
+    verdicts = [str(v) for name in ("energy_verdict", "equation_verdict")
+                for v in ds[name].values]
+    return {"rows": rows, "shown": len(rows), "total": int(ds["case"].size), "energy_tolerance": f"{ds.attrs['energy_tolerance']:.0e}",
             "equation_tolerance": f"{ds.attrs['equation_tolerance']:.0e}",
             "equation_round_off": f"{ds.attrs.get('equation_round_off', 1000.0):g}",
             "energy_max": _sci(ds["relative_energy_residual"].max()),
