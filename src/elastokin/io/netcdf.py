@@ -3,7 +3,7 @@
 Every file the project writes follows the CF conventions (checked by
 ``tests/test_cf_compliance.py``): the global attributes of :func:`global_attributes`, udunits
 units, no fill value on coordinates, numeric arrays of :data:`COMPRESS_FROM` bytes or more
-compressed (zlib with shuffle, which makes a case file about a third smaller).
+compressed (zlib level 1 with shuffle, which makes a case file about a third smaller).
 
 A time of the motion (a variable with ``standard_name: time``) is a duration in s in memory. CF
 identifies a time coordinate by a reference date in its units, and the motion has no date: on
@@ -36,7 +36,9 @@ TIME_EPOCH = "1970-01-01 00:00:00"
 """The reference date of the times of the motion on disk (arbitrary: the motion has no date)."""
 
 _TIME_UNITS = f"s since {TIME_EPOCH}"
-_COMPRESSION = {"zlib": True, "complevel": 4, "shuffle": True}
+# level 1: a case file of 5,000 steps takes 96 ms to write at level 1 and 114 ms at level 4,
+# and its size differs by 1 % (2.91 MB against 2.88 MB; uncompressed 4.19 MB)
+_COMPRESSION = {"zlib": True, "complevel": 1, "shuffle": True}
 COMPRESS_FROM = 4096
 """Arrays of at least this many bytes are compressed; a smaller one would gain less than its
 chunk index costs (an indicators-only case grew by a third with all arrays compressed)."""
