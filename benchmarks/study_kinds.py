@@ -85,8 +85,8 @@ def job_kind(job: dict, chunk_kinds: dict[str, str]) -> str:
         return chunk_kinds.get("cases." + rule.split(".", 1)[1], "paper sweeps")
     if rule.startswith("validation"):
         return "validation"
-    if rule == "sweep":
-        return "readings" if "--" in job["wildcards"] else "paper sweeps"
+    if rule.startswith("sweeps_"):
+        return "paper sweeps" if rule == "sweeps_study" else "readings"
     if rule.startswith("figures"):
         return RULE_KINDS.get(rule, "paper figures")
     return RULE_KINDS.get(rule, rule)
@@ -112,7 +112,7 @@ def study_kinds(config: str | None = None) -> dict:
         if proc.returncode != 0:
             sys.exit(f"benchmark: the study failed (exit {proc.returncode}):\n"
                      f"{proc.stderr[-3000:]}")
-        log = sorted(Path(tmp, ".snakemake", "log").glob("*.log"))[-1].read_text()
+        log = max(Path(tmp, ".snakemake", "log").glob("*.log")).read_text()
     seconds, counts = defaultdict(float), Counter()
     for job in parse_log(log):
         kind = job_kind(job, chunk_kinds)

@@ -71,11 +71,6 @@ def case_path(name):
     return f"results/cases/{name}.nc"
 
 
-def sweep_cases(wildcards):
-    """The case datasets of a sweep, in the order of its grid."""
-    return [case_path(name) for name in STUDY.sweep(wildcards.sweep).cases]
-
-
 def figure_paths(names, ext):
     return [f"results/figures/{name}.{ext}" for name in names]
 

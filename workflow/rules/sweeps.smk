@@ -1,23 +1,36 @@
 # Sweeps: the cases of each sweep concatenated along its parameters and their trend indicators
-# (one job per sweep: dataset and table), then the study's table and the paper's claims tested
-# on them.
+# (a dataset and a table a sweep; one job for the sweeps of each reading, one for the study's
+# own, since a job's start costs more than a small sweep), then the study's table and the
+# paper's claims tested on them.
 
 
-rule sweep:
-    input:
-        sweep_cases,
-    output:
-        dataset="results/sweeps/{sweep}.nc",
-        indicators="results/tables/indicators/{sweep}.csv",
-    log:
-        "results/logs/sweeps/{sweep}.log",
-    threads: 1
-    params:
-        sweep=lambda wildcards: STUDY.sweep(wildcards.sweep).as_dict(),
-        histories_max_cases=STUDY.execution["sweep_histories_max_cases"],
-        source=SOURCE["study"],
-    script:
-        "../scripts/sweep.py"
+for group_name, group_sweeps in STUDY.sweep_groups.items():
+
+    rule:
+        name:
+            f"sweeps_{group_name}"
+        input:
+            list(
+                dict.fromkeys(
+                    case_path(case)
+                    for sweep in group_sweeps
+                    for case in STUDY.sweep(sweep).cases
+                )
+            ),
+        output:
+            datasets=[f"results/sweeps/{sweep}.nc" for sweep in group_sweeps],
+            indicators=[
+                f"results/tables/indicators/{sweep}.csv" for sweep in group_sweeps
+            ],
+        log:
+            f"results/logs/sweeps/{group_name}.log",
+        threads: 1
+        params:
+            sweeps=[STUDY.sweep(sweep).as_dict() for sweep in group_sweeps],
+            histories_max_cases=STUDY.execution["sweep_histories_max_cases"],
+            source=SOURCE["study"],
+        script:
+            "../scripts/sweep.py"
 
 
 rule indicator_table:

@@ -1,5 +1,7 @@
-"""Adapter of rule sweep: concatenate a sweep's case datasets along its parameters and write the
-dataset and its trend indicators."""
+"""Adapter of the sweep rules: concatenate each sweep's case datasets along its parameters and
+write the dataset and its trend indicators, for every sweep of the job."""
+
+from pathlib import Path
 
 from elastokin.io.log import logged
 from elastokin.io.netcdf import write_dataset
@@ -11,10 +13,14 @@ from elastokin.study.sweeps import combine_sweep
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 
 with logged(smk.log[0]):
-    sweep = Sweep.from_dict(smk.params.sweep)
-    ds = combine_sweep(list(smk.input), sweep, smk.params.histories_max_cases)
-    write_dataset(ds, smk.output.dataset)
-    print(f"sweep {sweep.name!r}: {len(sweep.cases)} cases, dims {dict(ds.sizes)}")
-    table = indicator_table(ds, sweep.name)
-    write_table(table, smk.output.indicators)
-    print(f"{len(table)} indicator rows")
+    cases = {Path(path).stem: path for path in smk.input}
+    for spec, dataset, indicators in zip(smk.params.sweeps, smk.output.datasets,
+                                         smk.output.indicators):
+        sweep = Sweep.from_dict(spec)
+        ds = combine_sweep([cases[c] for c in sweep.cases], sweep,
+                           smk.params.histories_max_cases)
+        write_dataset(ds, dataset)
+        print(f"sweep {sweep.name!r}: {len(sweep.cases)} cases, dims {dict(ds.sizes)}")
+        table = indicator_table(ds, sweep.name)
+        write_table(table, indicators)
+        print(f"{len(table)} indicator rows")

@@ -117,6 +117,18 @@ class Study:
                               f"{', '.join(self.sweeps)}")
         return self.sweeps[name]
 
+    @property
+    def sweep_groups(self) -> dict[str, tuple[str, ...]]:
+        """The sweeps by the job that combines them: those of each reading together
+        (``<reading>--…``), the study's own as ``study``. A sweep job costs about 2 s to start
+        (a new process and its imports), more than combining a small sweep; the default
+        study's 45 sweeps ran as 45 jobs."""
+        groups: dict[str, list[str]] = {}
+        for name in self.sweeps:
+            groups.setdefault(name.split("--", 1)[0] if "--" in name else "study",
+                              []).append(name)
+        return {group: tuple(names) for group, names in groups.items()}
+
     def figure(self, name: str) -> Figure:
         if name not in self.figures:
             raise ConfigError(f"figure {name!r} is not in the study; its figures are: "
