@@ -169,3 +169,21 @@ def test_compiling_the_kernels_first_skips_what_a_base_case_cannot_shorten():
         "trajectory.quintic.end_orientation=[0.0, 0.0, 1.5707963267948966]"])
     _, notes = compile_kernels(quintic)
     assert len(notes) == 2 and all("move_duration" in n for n in notes)
+
+
+def test_a_sweep_of_indicators_reads_only_what_its_indicators_need(chunk):
+    # the indicators of a case from the variables indicator_sources names equal those of the
+    # whole dataset (case_indicators of the full file: the definition)
+    from elastokin.study.indicators import case_indicators, indicator_sources
+
+    path = chunk[2][0]
+    full = read_dataset(path)
+    part = read_dataset(path, indicator_sources)
+    assert "equivalent_stress" not in part and set(part.attrs) == set(full.attrs)
+    a, b = case_indicators(full), case_indicators(part)
+    assert set(a.data_vars) == set(b.data_vars)
+    for name in a.data_vars:
+        np.testing.assert_array_equal(a[name].values, b[name].values)
+    assert set(a.attrs) == set(b.attrs)
+    for key in set(a.attrs) - {"history", "created"}:
+        np.testing.assert_array_equal(a.attrs[key], b.attrs[key], err_msg=key)

@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 from joblib import Parallel, delayed
 
+from .io import yamltext
 from .io.log import logger, phase
 from .io.netcdf import write_dataset
 from .io.pools import POOL_OPTIONS, one_thread_per_worker
@@ -179,7 +180,6 @@ def write_chosen(ds, path) -> str:
     """Write the chosen design of an optimisation dataset (:func:`run_optimisation`) as YAML:
     ``design`` ({dotted key: value}, null when no design is feasible) and its outputs; return a
     line about it."""
-    import yaml
 
     from .io.atomic import atomic_write
     from .study.optimisation import chosen_design
@@ -190,7 +190,7 @@ def write_chosen(ds, path) -> str:
                {name: float(ds[name].values[k]) for name in (
                    "link_mass", "peak_displacement_error", "peak_stress",
                    "lowest_first_frequency")})
-    text = yaml.safe_dump({"design": design, "outputs": outputs}, sort_keys=False)
+    text = yamltext.dump({"design": design, "outputs": outputs}, sort_keys=False)
     atomic_write(Path(path), lambda tmp: Path(tmp).write_text(text))
     if design is None:
         return f"no feasible design among {ds.sizes['design']} -> {path}"

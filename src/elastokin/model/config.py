@@ -19,9 +19,9 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-import yaml
 
 from ..errors import ConfigError, ConfigWarning
+from ..io import yamltext
 from .joints import RIGID_JOINTS, JointStiffness
 from .materials import Material, Section, builtin_materials
 from .mechanism import Limb, Mechanism, Platform
@@ -126,7 +126,7 @@ class Case:
 
     @property
     def text(self) -> str:
-        return yaml.safe_dump(self.settings, sort_keys=False)
+        return yamltext.dump(self.settings, sort_keys=False)
 
 
 def _model_options(model: dict) -> ModelOptions:
@@ -144,7 +144,7 @@ def _model_options(model: dict) -> ModelOptions:
 def case_schema() -> dict:
     """The JSON schema of a case configuration."""
     text = resources.files("elastokin.model").joinpath("data/case.schema.yaml").read_text()
-    return yaml.safe_load(text)
+    return yamltext.load(text)
 
 
 def validate_settings(settings: Any) -> None:

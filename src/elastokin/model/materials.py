@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 
-import yaml
+from ..io import yamltext
 
 
 @dataclass(frozen=True)
@@ -68,4 +68,4 @@ class Section:
 def builtin_materials() -> dict[str, Material]:
     """The built-in materials, by name."""
     text = resources.files("elastokin.model").joinpath("data/materials.yaml").read_text()
-    return {name: Material(name=name, **values) for name, values in yaml.safe_load(text).items()}
+    return {name: Material(name=name, **values) for name, values in yamltext.load(text).items()}

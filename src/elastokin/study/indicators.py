@@ -112,6 +112,16 @@ def indicator_variable(quantity: str, statistic: str) -> str:
     return f"{quantity}__{statistic}"
 
 
+def indicator_sources(ds) -> list[str]:
+    """The variables of a case dataset that :func:`case_indicators` reads (all of a dataset of
+    indicators only): for :func:`elastokin.io.netcdf.read_dataset`, which then leaves the
+    rest, the stresses at every station among them, unread."""
+    if ds.attrs.get("store") == "indicators":
+        return list(ds.data_vars)
+    return ["natural_frequency", "max_equivalent_stress", "equation_residual",
+            *ERROR_QUANTITIES, *(f"{q}_magnitude" for q in ERROR_QUANTITIES)]
+
+
 def case_indicators(ds: xr.Dataset) -> xr.Dataset:
     """The dataset of one case reduced to its trend indicators (``store: indicators``).
 

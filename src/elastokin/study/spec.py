@@ -30,9 +30,9 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from ..errors import ConfigError, ConfigWarning, WorkspaceError
+from ..io import yamltext
 from ..model.config import build_case
 from ..model.schema import validate_against
 from ..model.settings import apply_overrides, read_settings
@@ -158,7 +158,7 @@ def _digest(data) -> str:
 def study_schema() -> dict:
     """The JSON schema of a study configuration (``study/data/study.schema.yaml``)."""
     text = resources.files("elastokin.study").joinpath("data/study.schema.yaml").read_text()
-    return yaml.safe_load(text)
+    return yamltext.load(text)
 
 
 def build_study(config: dict, config_dir: str | Path = ".") -> Study:

@@ -14,7 +14,7 @@ import numpy as np
 import xarray as xr
 
 from ..io.netcdf import global_attributes, read_dataset
-from .indicators import case_indicators
+from .indicators import case_indicators, indicator_sources
 from .spec import BASE, CASE_PROPERTIES, Parameter, Sweep
 
 
@@ -33,8 +33,10 @@ def combine_sweep(datasets, sweep: Sweep, histories_max_cases: int | None = None
     indicators and modal histories only, as a study that stores indicators does
     (:func:`elastokin.study.indicators.case_indicators`); its case datasets keep the rest.
     """
-    datasets = [read_dataset(d) if isinstance(d, (str, Path)) else d for d in datasets]
     too_many = histories_max_cases is not None and len(datasets) > histories_max_cases
+    # a sweep of indicators reads of each case only what its indicators need
+    datasets = [read_dataset(d, indicator_sources if too_many else None)
+                if isinstance(d, (str, Path)) else d for d in datasets]
     if too_many or any(ds.attrs.get("store") == "indicators" for ds in datasets):
         # a study that stores indicators only: the base case's histories are reduced alike
         datasets = [ds if ds.attrs.get("store") == "indicators" else case_indicators(ds)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from ..io import yamltext
 from ..io.netcdf import global_attributes, read_dataset
 from ..solve.convergence import asymptotic_order, mesh_study, time_step_study
 
@@ -190,10 +191,15 @@ def _amplification(ds: xr.Dataset, time_step: float) -> float:
     when the dataset has neither)."""
     if "natural_frequency" not in ds or "configuration" not in ds.attrs:
         return NAN
-    import yaml
 
-    beta = yaml.safe_load(ds.attrs["configuration"])["integration"]["beta"]
+    beta = yamltext.load(ds.attrs["configuration"])["integration"]["beta"]
     return newmark_amplification(time_step, beta, float(ds["natural_frequency"][..., 0].min()))
+
+
+def _balance_sources(ds) -> list[str]:
+    """The variables of a case dataset that :func:`balance_summary` reads (the rest stays
+    unread: a 5,000-step case file is 4 MB)."""
+    return ["equation_residual", "natural_frequency"]
 
 
 def balance_summary(datasets, names=None) -> xr.Dataset:
@@ -208,7 +214,8 @@ def balance_summary(datasets, names=None) -> xr.Dataset:
     """
     rows = []
     for k, item in enumerate(datasets):
-        ds = read_dataset(item) if not isinstance(item, xr.Dataset) else item
+        ds = (read_dataset(item, _balance_sources) if not isinstance(item, xr.Dataset)
+              else item)
         row = {"case": names[k] if names else ds.attrs.get("case", str(k)),
                "relative_energy_residual": float(ds.attrs["relative_energy_residual"])}
         if ds.attrs.get("store") == "indicators":   # a case that keeps its indicators only
