@@ -40,3 +40,47 @@ def test_mechanism_is_an_error_not_a_zero_frequency():
     K[0, 0] = K[1, 1] = 1e3                       # free-free chain: a rigid-body mode
     with pytest.raises(SingularConfigurationError, match="not positive definite"):
         natural_frequencies(K, M, 3)
+
+
+def _two_chains(n1, n2, k1=1e3, k2=7e3):
+    """Two spring chains side by side, uncoupled, their DOF interleaved: the spectrum is the
+    union of the two closed forms of :func:`spring_chain`."""
+    K1, M1, w1 = spring_chain(n1, k1)
+    K2, M2, w2 = spring_chain(n2, k2)
+    n = n1 + n2
+    K, M = np.zeros((n, n)), np.zeros((n, n))
+    first = np.sort(np.random.default_rng(1).choice(n, n1, replace=False))
+    second = np.setdiff1d(np.arange(n), first)
+    K[np.ix_(first, first)], M[np.ix_(first, first)] = K1, M1
+    K[np.ix_(second, second)], M[np.ix_(second, second)] = K2, M2
+    return K, M, np.sort(np.r_[w1, w2]), first, second
+
+
+def test_uncoupled_parts_are_solved_apart_and_give_the_whole_spectrum():
+    # the union of the two chains' closed-form spectra, frequencies and M-normalised modes
+    K, M, w, *_ = _two_chains(30, 9)
+    f, A = natural_frequencies(K, M, 12, modes=True)
+    np.testing.assert_allclose(f, w[:12] / (2 * np.pi), rtol=1e-12)
+    np.testing.assert_allclose(A.T @ M @ A, np.eye(12), atol=1e-12)
+    np.testing.assert_allclose(K @ A, M @ A * (2 * np.pi * f) ** 2, rtol=0,
+                               atol=1e-9 * np.abs(K @ A).max())
+
+
+def test_kept_blocks_are_found_anew_where_an_entry_couples_them():
+    # a path whose second pose couples the two chains: the blocks kept from the first pose
+    # no longer hold, and the frequencies must be those of the whole coupled pencil
+    from elastokin.solve.modal import UncoupledBlocks
+
+    K, M, w, first, second = _two_chains(20, 11)
+    blocks = UncoupledBlocks()
+    np.testing.assert_allclose(natural_frequencies(K, M, 6, blocks=blocks), w[:6] / (2 * np.pi),
+                               rtol=1e-12)
+    assert len(blocks.blocks) == 2
+    i, j = first[3], second[4]
+    K[i, i] += 300.0
+    K[j, j] += 300.0
+    K[i, j] = K[j, i] = -300.0                 # a spring between the two chains
+    whole = np.sqrt(np.linalg.eigvalsh(np.linalg.solve(M, K))[:6]) / (2 * np.pi)
+    np.testing.assert_allclose(natural_frequencies(K, M, 6, blocks=blocks), np.sort(whole),
+                               rtol=1e-10)
+    assert len(blocks.blocks) == 1

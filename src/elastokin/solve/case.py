@@ -26,7 +26,7 @@ from ..model.materials import Material, Section
 from ..model.motion import limb_kinematics, nominal_motion
 from ..model.spatial import cross
 from .marching import march
-from .modal import natural_frequencies
+from .modal import UncoupledBlocks, natural_frequencies
 from .newmark import EnergyBalance, Rayleigh, initial_acceleration
 
 
@@ -102,9 +102,11 @@ def shear_coefficient(case: Case) -> float | None:
 def frequencies_at(assembler: SystemAssembler, instants, n_modes: int, time) -> np.ndarray:
     """Lowest natural frequencies (len(instants), n_modes), Hz, at the given instant indices."""
     out = np.empty((len(instants), n_modes))
+    blocks = UncoupledBlocks()          # the poses of a path share them
     for i, k in enumerate(instants):
         M, K = assembler.banded_matrices(k)
-        out[i] = natural_frequencies(K, M, n_modes, where=f"t = {time[k]:.4g} s")
+        out[i] = natural_frequencies(K, M, n_modes, where=f"t = {time[k]:.4g} s",
+                                     blocks=blocks)
     return out
 
 

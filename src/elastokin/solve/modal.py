@@ -12,7 +12,12 @@ error, never a silently dropped mode.
 
 Two solvers of the same scaled, inverted pencil:
 
-* dense (LAPACK ``eigh`` on the subset of the largest μ): cubic in n, fastest for small n;
+* dense (LAPACK ``eigh`` on the subset of the largest μ): cubic in n, fastest for small n. The
+  pencil is first split into the blocks that no entry of K or M couples (the connected parts of
+  its sparsity graph), each solved alone: the links' torsion does not couple to the platform
+  (the spherical joint carries no torque), so the reference model's 171 DOF are one block of
+  131 and five of 8, solved as the 131 and the 40 of the five (the largest costs
+  (131/171)³ ≈ 0.45 of the whole). The split is exact: the merged spectrum is the whole one;
 * sparse, for the assembler's :class:`~elastokin.fe.arrow.BandedArrow` matrices above
   :data:`DENSE_LIMIT` DOF: shift-invert Lanczos at σ = 0 (ARPACK through
   ``scipy.sparse.linalg.eigsh``), whose operator (K̃ − σ M̃)⁻¹ M̃ = K̃⁻¹ M̃ is the inverted form
@@ -39,7 +44,7 @@ DENSE_LIMIT = 250
 
 
 def natural_frequencies(K: np.ndarray, M: np.ndarray, n_modes: int, *, modes: bool = False,
-                        where: str = ""):
+                        where: str = "", blocks: UncoupledBlocks | None = None):
     """Lowest ``n_modes`` natural frequencies, Hz, of the pencil (K, M).
 
     Parameters
@@ -54,6 +59,10 @@ def natural_frequencies(K: np.ndarray, M: np.ndarray, n_modes: int, *, modes: bo
         Also return the mode shapes as M-normalised columns (n, n_modes).
     where : str
         Context for error messages, e.g. ``"t = 0.25 s"``.
+    blocks : UncoupledBlocks, optional
+        The uncoupled blocks of the dense solver, kept from one call to the next (the
+        poses of a path share them): checked against these matrices, found anew where they
+        do not hold.
 
     Raises
     ------
@@ -78,7 +87,8 @@ def natural_frequencies(K: np.ndarray, M: np.ndarray, n_modes: int, *, modes: bo
         if sparse:
             mu, y = _largest_mu_sparse(K, M, d, n_modes)
         else:
-            mu, y = _largest_mu_dense(K, M, d, n_modes, vectors=modes)
+            parts = (blocks or UncoupledBlocks()).of(K, M)
+            mu, y = _largest_mu_dense(K, M, d, n_modes, parts, vectors=modes)
     except (np.linalg.LinAlgError, SingularConfigurationError):
         raise SingularConfigurationError(
             f"{prefix}the stiffness matrix is not positive definite: the structure has a "
@@ -106,7 +116,29 @@ def _blas_threads():
     return ThreadpoolController()
 
 
-def _largest_mu_dense(K, M, d, n_modes, vectors=True):
+class UncoupledBlocks:
+    """The blocks of DOF that no entry of (K, M) couples (:func:`_uncoupled_blocks`), found
+    once and then only checked: the matrices of the poses of one path share their pattern, and
+    checking that the entries between blocks are zero costs a tenth of finding the blocks."""
+
+    def __init__(self):
+        self.blocks: list[np.ndarray] | None = None
+        self._between: np.ndarray | None = None
+
+    def of(self, K: np.ndarray, M: np.ndarray) -> list[np.ndarray]:
+        """The blocks of dense (K, M): the kept ones if no entry couples them here."""
+        between = self._between
+        if (between is None or between.shape != K.shape
+                or np.count_nonzero(K[between]) or np.count_nonzero(M[between])):
+            self.blocks = _uncoupled_blocks(K, M)
+            label = np.empty(K.shape[0], dtype=int)
+            for b, idx in enumerate(self.blocks):
+                label[idx] = b
+            self._between = label[:, None] != label[None, :]
+        return self.blocks
+
+
+def _largest_mu_dense(K, M, d, n_modes, blocks, vectors=True):
     """The n_modes largest μ of (M̃ − μ K̃) y = 0, descending, and their y (None unless
     ``vectors``); dense LAPACK (``sygvx``), the scaled copies overwritten in place.
 
@@ -117,10 +149,41 @@ def _largest_mu_dense(K, M, d, n_modes, vectors=True):
     threads = (_blas_threads().limit(limits=1, user_api="blas") if n <= DENSE_LIMIT
                else nullcontext())
     with threads:
-        return _largest_mu_eigh(K, M, d, n_modes, vectors)
+        return _largest_mu_eigh(K, M, d, n_modes, blocks, vectors)
 
 
-def _largest_mu_eigh(K, M, d, n_modes, vectors):
+def _largest_mu_eigh(K, M, d, n_modes, blocks, vectors):
+    if len(blocks) == 1:
+        return _largest_mu_block(K, M, d, n_modes, vectors)
+    mus, ys = [], []
+    for idx in blocks:
+        sub = np.ix_(idx, idx)
+        mu, y = _largest_mu_block(K[sub], M[sub], d[idx], min(n_modes, idx.size), vectors)
+        mus.append(mu)
+        if vectors:
+            full = np.zeros((K.shape[0], mu.size))
+            full[idx] = y
+            ys.append(full)
+    mu = np.concatenate(mus)
+    order = np.argsort(-mu, kind="stable")[:n_modes]
+    return mu[order], (np.concatenate(ys, axis=1)[:, order] if vectors else None)
+
+
+def _uncoupled_blocks(K, M) -> list[np.ndarray]:
+    """The DOF of the largest part of (K, M) that no entry couples to the rest, and those of
+    all the other parts together (one solve for the small ones costs less than one each); one
+    block if nothing is uncoupled. The parts are the connected components of the graph of the
+    nonzero entries."""
+    from scipy.sparse.csgraph import connected_components
+
+    n_parts, part = connected_components((K != 0) | (M != 0), directed=False)
+    if n_parts == 1:
+        return [np.arange(K.shape[0])]
+    largest = np.argmax(np.bincount(part))
+    return [np.flatnonzero(part == largest), np.flatnonzero(part != largest)]
+
+
+def _largest_mu_block(K, M, d, n_modes, vectors):
     n = K.shape[0]
     K_s, M_s = d[:, None] * K * d, d[:, None] * M * d
     subset = [n - n_modes, n - 1]

@@ -36,7 +36,7 @@ from ..model.config import Case
 from ..model.motion import limb_kinematics, nominal_motion
 from .case import build_assembler
 from .dataset import CONVENTIONS
-from .modal import natural_frequencies
+from .modal import UncoupledBlocks, natural_frequencies
 
 NORMALISATION = (
     "each mode scaled so that the point of the robot that moves most (a link station or the "
@@ -88,10 +88,11 @@ def modal_analysis(case: Case, times, n_modes: int, structures: tuple | None = N
                           f"got {n_modes!r}")
     freq = np.empty((times.size, n_modes))
     vectors = np.empty((times.size, assembler.n_dof, n_modes))
+    blocks = UncoupledBlocks()
     for k, t in enumerate(times):
         M, K = assembler.banded_matrices(k)
         freq[k], vectors[k] = natural_frequencies(K, M, n_modes, modes=True,
-                                                  where=f"t = {t:.4g} s")
+                                                  where=f"t = {t:.4g} s", blocks=blocks)
     return ModalAnalysis(times, freq, vectors, assembler, kin, poses.position)
 
 
