@@ -5,6 +5,7 @@ another exception (hypothesis generates the inputs; the reference case is the st
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 import pytest
@@ -111,3 +112,41 @@ def test_any_file_text(tmp_path_factory, text):
         build_case(read_settings(path))
     except ElastokinError as exc:
         assert "\n" not in str(exc) and len(str(exc)) < 400
+
+
+def _set(settings, key, value):
+    out = copy.deepcopy(settings)
+    node = out
+    *parents, last = key.split(".")
+    for part in parents:
+        node = node[int(part)] if isinstance(node, list) else node[part]
+    node[int(last) if isinstance(node, list) else last] = value
+    return out
+
+
+SWEEP_VALUES = st.one_of(values, st.floats(1e-4, 1e3), st.sampled_from(
+    ["steel", "aluminium", "copper", "hermite3", "rest", [1.0, 2.0], {"axial": 1e8, "lateral": 2e8},
+     1e8, 0, -1, True, None, "auto"]))
+
+
+@SETTINGS
+@given(key=st.sampled_from(KEYS), value=SWEEP_VALUES)
+def test_a_value_valid_at_its_key_keeps_the_case_valid(key, value):
+    # the truth is the whole document's validation against the case schema (jsonschema):
+    # the key-by-key check of a sweep's cases (valid_at) may say "cannot tell" but never
+    # accept a value that makes the case invalid, and must accept every valid one at a key
+    # whose schema it can read on its own
+    from elastokin.errors import ConfigError
+    from elastokin.model.config import case_schema, validate_settings
+    from elastokin.model.schema import key_schema, valid_at
+
+    changed = _set(BASE, key, value)
+    try:
+        validate_settings(changed)
+        whole = True
+    except ConfigError:
+        whole = False
+    fast = valid_at(value, key, case_schema())
+    assert not fast or whole, (key, value)
+    if whole and key_schema(case_schema(), key) is not None:
+        assert fast, (key, value)

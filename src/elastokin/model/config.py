@@ -289,9 +289,13 @@ def _check_resources(settings: dict, n_steps: int) -> None:
                           "with --set limits.max_hours=...)")
 
 
-def build_case(settings: dict) -> Case:
-    """Validate ``settings`` (plain data) and build the :class:`Case`."""
-    validate_settings(settings)
+def build_case(settings: dict, *, schema_checked: bool = False) -> Case:
+    """Validate ``settings`` (plain data) and build the :class:`Case`; ``schema_checked``: the
+    caller has shown that they satisfy the case schema (a valid case changed at keys whose
+    new values are valid there, :func:`elastokin.model.schema.valid_at`), so only the checks
+    beyond the schema run."""
+    if not schema_checked:
+        validate_settings(settings)
     settings = copy.deepcopy(settings)
     mech = settings["mechanism"]
 

@@ -122,3 +122,59 @@ def validate_against(data: Any, schema: dict, what: str = "configuration") -> No
                                                                 e.validator))
     if errors:
         raise ConfigError(_describe(errors[0]))
+
+
+#: Keywords by which an object's schema relates its members to one another. Where none of
+#: them is on the way to a key, the object is valid with a new value at that key whenever it
+#: was valid before and the value is valid against the key's own schema.
+_RELATING = ("oneOf", "anyOf", "allOf", "not", "if", "then", "else", "dependentRequired",
+             "dependentSchemas", "dependencies", "minProperties", "maxProperties",
+             "propertyNames", "unevaluatedProperties", "patternProperties")
+
+
+def _resolved(node, root: dict):
+    """``node`` with its local ``$ref`` (``#/…``) followed; None for another reference."""
+    while isinstance(node, dict) and "$ref" in node:
+        ref = node["$ref"]
+        if not ref.startswith("#/"):
+            return None
+        node = root
+        for part in ref[2:].split("/"):
+            node = node.get(part) if isinstance(node, dict) else None
+    return node
+
+
+def key_schema(root: dict, key: str) -> dict | None:
+    """The schema of the value at dotted ``key`` of a document of schema ``root``, if no
+    schema on the way relates the members of an object (:data:`_RELATING`); otherwise None
+    (the key then needs the whole document validated)."""
+    node = _resolved(root, root)
+    for part in key.split("."):
+        if (not isinstance(node, dict) or any(k in node for k in _RELATING)
+                or part not in node.get("properties", {})):
+            return None
+        node = _resolved(node["properties"][part], root)
+    return node if isinstance(node, dict) else None
+
+
+def valid_at(value: Any, key: str, root: dict) -> bool:
+    """Whether ``value`` is valid at dotted ``key`` of a document of schema ``root`` that is
+    valid with another value there, without validating the document: False where that cannot
+    be told from the key's own schema (:func:`key_schema`) or the value is invalid (the
+    whole document's validation then says why)."""
+    cache = _KEY_VALIDATORS.setdefault(id(root), (root, {}))[1]
+    if key not in cache:
+        schema = key_schema(root, key)
+        # the key's schema with the document's definitions, for its references
+        cache[key] = None if schema is None else _Validator(
+            {**schema, "$defs": root.get("$defs", {})})
+    if cache[key] is None:
+        return False
+    try:
+        check_values(value)
+    except ConfigError:
+        return False
+    return cache[key].is_valid(value)
+
+
+_KEY_VALIDATORS: dict[int, tuple[dict, dict]] = {}

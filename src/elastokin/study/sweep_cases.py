@@ -11,10 +11,11 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 from ..errors import ConfigError, WorkspaceError
-from ..model.config import build_case
+from ..model.config import build_case, case_schema
 from ..model.motion import check_motion
+from ..model.schema import valid_at
 from ..model.settings import apply_overrides
-from .names import BASE, _get, _override, case_name, format_value
+from .names import _MISSING, BASE, _get, _override, case_name, format_value
 
 
 @dataclass(frozen=True)
@@ -130,13 +131,25 @@ def _parameters(sweep_name: str, spec: dict, mode: str) -> tuple[Parameter, ...]
 
 
 
-def _checked(settings: dict, motions: set[str], where: str) -> None:
+def _checked(settings: dict, motions: set[str], where: str, schema_checked: bool = False
+             ) -> None:
     """Build a case of the study and check its motion (:func:`_preflight`); any error is one
     line naming ``where`` and the case."""
     try:
-        _preflight(build_case(settings), motions)
+        _preflight(build_case(settings, schema_checked=schema_checked), motions)
     except (ConfigError, WorkspaceError) as exc:
         raise ConfigError(f"{where}: case {settings['name']!r}: {exc}") from None
+
+
+def _valid_changes(base_settings: dict, changes: dict) -> bool:
+    """Whether the valid ``base_settings`` stay valid against the case schema with
+    ``changes`` (``{dotted key: value}``) applied, told key by key without validating the
+    whole case (:func:`elastokin.model.schema.valid_at`; 1 ms a case, which a sweep of
+    10,000 cases paid 10,000 times): every key already there and its new value valid at it.
+    False where that cannot be told; the case is then validated whole."""
+    schema = case_schema()
+    return all(_get(base_settings, key) is not _MISSING and valid_at(value, key, schema)
+               for key, value in changes.items())
 
 
 def _preflight(case, motions: set[str]) -> None:
@@ -172,7 +185,8 @@ def build_sweep(name: str, mode: str, params: tuple[Parameter, ...], description
                               "; use values that differ in 6 significant digits")
         if case not in cases:
             settings["name"] = case
-            _checked(settings, motions, f"sweeps.{name}")
+            _checked(settings, motions, f"sweeps.{name}",
+                     schema_checked=_valid_changes(base_settings, {**point, "name": case}))
             cases[case] = change_list
         names.append(case)
     return Sweep(name=name, mode=mode, parameters=params, cases=tuple(names),
