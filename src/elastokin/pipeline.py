@@ -180,7 +180,6 @@ def write_chosen(ds, path) -> str:
     """Write the chosen design of an optimisation dataset (:func:`run_optimisation`) as YAML:
     ``design`` ({dotted key: value}, null when no design is feasible) and its outputs; return a
     line about it."""
-
     from .io.atomic import atomic_write
     from .study.optimisation import chosen_design
 

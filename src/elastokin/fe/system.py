@@ -21,6 +21,10 @@ from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory, node_scales
 from .ked_step import KedStep
 from .recovery import recovered, rows_applied
 
+#: Instants a batched pass over a path takes at a time (loads, strains, the march of a case):
+#: the temporaries of a block stay small, and fresh memory is slow to touch.
+BLOCK_INSTANTS = 2048
+
 #: Link vectors up to this size are multiplied by the dense reference matrices in the products
 #: batched over all instants, longer ones by their sparse form.
 _DENSE_PRODUCT_LIMIT = 160
@@ -267,7 +271,7 @@ class SystemAssembler:
         return rows_applied(X, link.recovery[which] if A is None else A,
                             lambda: link.sparse[which], _DENSE_PRODUCT_LIMIT)
 
-    def loads(self, block: int = 2048, instants: slice = slice(None)) -> np.ndarray:
+    def loads(self, block: int = BLOCK_INSTANTS, instants: slice = slice(None)) -> np.ndarray:
         """Q_q at every instant (or at a slice of ``instants``), (n_t, n_dof), batched
         ``block`` instants at a time, so that the temporaries stay small (see :meth:`load`)."""
         start, stop, _ = instants.indices(len(self._t_node))
@@ -417,7 +421,7 @@ class SystemAssembler:
         tip = np.einsum("kab,kb->ka", frames, residual[:, self.link.spherical])
         return clamp, tip
 
-    def strains(self, q: np.ndarray, k: np.ndarray, block: int = 2048
+    def strains(self, q: np.ndarray, k: np.ndarray, block: int = BLOCK_INSTANTS
                 ) -> dict[str, np.ndarray]:
         """u′, v″, w″, φ′ at the stress stations: arrays (len(k), n_l, n_stations), SI units.
 

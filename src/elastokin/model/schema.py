@@ -157,6 +157,11 @@ def key_schema(root: dict, key: str) -> dict | None:
     return node if isinstance(node, dict) else None
 
 
+_KEY_VALIDATORS: dict[int, tuple[dict, dict]] = {}
+"""Per schema (by identity, kept alive with it): the validator of each key's own schema, or None
+where :func:`key_schema` cannot tell."""
+
+
 def valid_at(value: Any, key: str, root: dict) -> bool:
     """Whether ``value`` is valid at dotted ``key`` of a document of schema ``root`` that is
     valid with another value there, without validating the document: False where that cannot
@@ -176,5 +181,3 @@ def valid_at(value: Any, key: str, root: dict) -> bool:
         return False
     return cache[key].is_valid(value)
 
-
-_KEY_VALIDATORS: dict[int, tuple[dict, dict]] = {}

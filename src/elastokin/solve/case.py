@@ -71,6 +71,14 @@ def beam_properties(material: Material, section: Section) -> BeamProperties:
     )
 
 
+def stress_parameters(case: Case) -> dict:
+    """The keywords of :func:`~elastokin.solve.stress.equivalent_stress` for the case's links:
+    E and G (Pa), the section radius r (m) and the stress formula."""
+    mech = case.mechanism
+    return {"E": mech.link_material.youngs_modulus, "G": mech.link_material.shear_modulus,
+            "r": mech.section.radius, "formula": case.stress_formula}
+
+
 def build_assembler(case: Case, poses, kin) -> SystemAssembler:
     """The system assembler of the case along the given motion."""
     mech, disc = case.mechanism, case.discretization
@@ -241,9 +249,8 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     # energy terms and stresses of a block at a time (only the outputs grow with the path)
     with phase(f"{case.name}: integration, energy balance, strains and stresses ({n} DOF)"):
         path = march(assembler, integ.time_step, u0, v0, a0, beta=integ.beta,
-                     gamma=integ.gamma, damping=damping, E=mech.link_material.youngs_modulus,
-                     G=mech.link_material.shear_modulus, r=mech.section.radius,
-                     formula=case.stress_formula, keep=kept, progress=progress)
+                     gamma=integ.gamma, damping=damping, keep=kept, progress=progress,
+                     **stress_parameters(case))
     history, balance, sigma = path.platform, path.balance, path.equivalent_stress
     ratio = buckling_ratio(case, path.least_axial_strain, kin.length - mech.cylinder_length)
     notes = validity_warnings(case, history.displacement, kin.length - mech.cylinder_length,

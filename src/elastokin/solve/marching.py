@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..fe.system import SystemAssembler
+from ..fe.system import BLOCK_INSTANTS, SystemAssembler
 from .compiled import NewmarkSteps
 from .energy_pass import add_energy_terms, balance_of_terms
 from .newmark import EnergyBalance, NewmarkResult, Rayleigh
@@ -48,7 +48,8 @@ class MarchedPath:
 def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: float,
           damping: Rayleigh | None, E: float, G: float, r: float,
           formula: StressFormula = "exact", keep=(),
-          progress: Callable[[int], None] | None = None, block: int = 2048) -> MarchedPath:
+          progress: Callable[[int], None] | None = None, block: int = BLOCK_INSTANTS
+          ) -> MarchedPath:
     """Integrate the KED system of ``asm`` over every instant of its history and reduce it as
     it goes: the same results as :func:`~elastokin.solve.compiled.integrate_trajectory`,
     :func:`~elastokin.solve.energy_pass.energy_balance_trajectory` and

@@ -87,7 +87,7 @@ def natural_frequencies(K: np.ndarray, M: np.ndarray, n_modes: int, *, modes: bo
         if sparse:
             mu, y = _largest_mu_sparse(K, M, d, n_modes)
         else:
-            parts = (blocks or UncoupledBlocks()).of(K, M)
+            parts = (UncoupledBlocks() if blocks is None else blocks).of(K, M)
             mu, y = _largest_mu_dense(K, M, d, n_modes, parts, vectors=modes)
     except (np.linalg.LinAlgError, SingularConfigurationError):
         raise SingularConfigurationError(

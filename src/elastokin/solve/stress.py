@@ -21,6 +21,8 @@ from typing import Literal
 
 import numpy as np
 
+from ..fe.system import BLOCK_INSTANTS
+
 StressFormula = Literal["exact", "paper"]
 
 
@@ -50,7 +52,7 @@ def equivalent_stress(axial_strain, curvature_v, curvature_w, twist_rate, *, E: 
 
 
 def stress_history(assembler, q: np.ndarray, k: np.ndarray, *, E: float, G: float, r: float,
-                   formula: StressFormula = "exact", block: int = 2048
+                   formula: StressFormula = "exact", block: int = BLOCK_INSTANTS
                    ) -> tuple[np.ndarray, np.ndarray]:
     """The equivalent stress at the links' stations, Pa, (len(k), n_l, n_stations), and each
     link's least axial strain u′ over its stations (len(k), n_l), of the system vectors q

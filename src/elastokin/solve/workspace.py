@@ -32,7 +32,7 @@ from ..model import kinematics, limits
 from ..model.config import Case
 from ..model.trajectory import constant_pose, rotation_matrix
 from ..quantities import AXES, COMPONENTS
-from .case import build_assembler, frequencies_at
+from .case import build_assembler, frequencies_at, stress_parameters
 from .stress import stress_history
 
 MASK_REASONS = ("", "outside the stroke", "off the R-P-S plane", "near a singularity")
@@ -117,9 +117,7 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
             stiff[k] = factor.S @ factor.S.T                # the Schur complement onto h_0
             comp[k] = np.linalg.inv(stiff[k])
         freq[ok] = frequencies_at(asm, range(len(ok)), n_modes, sub.time)
-        sigma = stress_history(asm, U, np.arange(len(ok)), E=mech.link_material.youngs_modulus,
-                               G=mech.link_material.shear_modulus, r=mech.section.radius,
-                               formula=case.stress_formula)[0]
+        sigma = stress_history(asm, U, np.arange(len(ok)), **stress_parameters(case))[0]
         stress[ok] = sigma.reshape(len(ok), -1).max(axis=1)
     eig = np.full(n, np.nan)
     trans = np.full(n, np.nan)

@@ -7,10 +7,9 @@ import math
 
 DEFAULT_EXECUTION = {"chunk_size": "auto", "store": "full", "sweep_histories_max_cases": 25}
 """How the cases run: ``chunk_size`` cases a job (``auto``: :func:`auto_chunk_size`), ``store``
-``full`` histories or
-``indicators`` only, and ``sweep_histories_max_cases``: the largest sweep whose dataset keeps
-its cases' histories (a 100-case sweep of full histories is 400 MB, and combining and
-compressing it took 20 s; the schema's defaults)."""
+``full`` histories or ``indicators`` only, and ``sweep_histories_max_cases``: the largest sweep
+whose dataset keeps its cases' histories (a 100-case sweep of full histories is 400 MB, and
+combining and compressing it took 20 s; the schema's defaults)."""
 
 
 def execution_settings(spec: dict | None) -> dict:

@@ -51,7 +51,7 @@ from __future__ import annotations
 import numpy as np
 
 from .opensees_model import OpenSeesRobot, import_opensees
-from .opensees_static import linear_static
+from .opensees_static import static_step
 
 __all__ = ["compliant_robot_frequencies", "spring_cantilever_tip_deflection"]
 
@@ -228,7 +228,7 @@ def spring_cantilever_tip_deflection(E: float, radius: float, length: float, loa
     ops.load(n_elements + 1, 0.0, load, 0.0, 0.0, 0.0, 0.0)
     ops.constraints("Plain")        # only single-point constraints here
     ops.numberer("RCM")
-    linear_static(ops, "the cantilever")
+    static_step(ops, "the cantilever")
     deflection = float(ops.nodeDisp(n_elements + 1, 2))
     ops.wipe()
     return deflection

@@ -63,7 +63,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .elastokin_side import elastokin_at_pose, elastokin_node_motion, elastokin_tip_forces
-from .opensees_static import linear_static
+from .opensees_static import static_step
 from .poses import (
     CIRCLE_POSES,
     PoseStructure,
@@ -343,7 +343,7 @@ class OpenSeesRobot:
         """Linear static solution under gravity."""
         ops = self.ops
         self.build(gravity=True)
-        linear_static(ops, "the robot under gravity")
+        static_step(ops, "the robot under gravity")
         return self._static_result()
 
     def _static_result(self) -> StaticResult:

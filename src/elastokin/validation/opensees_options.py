@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from .opensees_model import import_opensees
+from .opensees_static import static_step
 
 __all__ = ["column_frequencies", "prestressed_robot_frequencies",
            "timoshenko_robot_frequencies"]
@@ -73,13 +74,7 @@ def column_frequencies(E: float, G: float, rho: float, radius: float, length: fl
     ops.load(n_elements + 1, axial_force, 0.0, 0.0, 0.0, 0.0, 0.0)
     ops.constraints("Plain")
     ops.numberer("RCM")
-    ops.system("FullGeneral")
-    ops.test("NormDispIncr", 1e-14, 20)
-    ops.algorithm("Newton")
-    ops.integrator("LoadControl", 1.0)
-    ops.analysis("Static")
-    if ops.analyze(1) != 0:
-        raise RuntimeError("OpenSees static analysis of the column failed")
+    static_step(ops, "the column", algorithm="Newton", tolerance=1e-14, iterations=20)
     ops.loadConst("-time", 0.0)
     ops.wipeAnalysis()
     ops.constraints("Plain")

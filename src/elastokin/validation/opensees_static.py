@@ -1,13 +1,16 @@
-"""One linear static step of an OpenSees model, as the cross-checks run it."""
+"""One static step of an OpenSees model, as the cross-checks run it."""
 
 from __future__ import annotations
 
-__all__ = ["linear_static"]
+__all__ = ["static_step"]
 
 
-def linear_static(ops, what: str) -> None:
-    """Solve the loads defined on ``ops`` in one linear static step (``LoadControl`` 1.0, dense
-    ``FullGeneral`` system), with the constraint handler and numberer already set.
+def static_step(ops, what: str, *, algorithm: str = "Linear", tolerance: float = 1e-12,
+                iterations: int = 6) -> None:
+    """Solve the loads defined on ``ops`` in one static step (``LoadControl`` 1.0, dense
+    ``FullGeneral`` system, ``NormDispIncr`` test of ``tolerance`` in ``iterations``), with
+    the constraint handler and numberer already set: ``Linear`` for a linear model, ``Newton``
+    where the geometric transformation makes it nonlinear (``PDelta``).
 
     Raises
     ------
@@ -15,8 +18,8 @@ def linear_static(ops, what: str) -> None:
         OpenSees reports a failed analysis: "OpenSees static analysis of ``what`` failed".
     """
     ops.system("FullGeneral")
-    ops.test("NormDispIncr", 1e-12, 6)
-    ops.algorithm("Linear")
+    ops.test("NormDispIncr", tolerance, iterations)
+    ops.algorithm(algorithm)
     ops.integrator("LoadControl", 1.0)
     ops.analysis("Static")
     if ops.analyze(1) != 0:

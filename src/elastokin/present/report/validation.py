@@ -153,12 +153,16 @@ def balance_tables(ds) -> dict:
     more than :data:`~elastokin.present.report.tables.TABLE_CASES` cases the rows of the
     cases nearest their tolerances (every failure among them first; ``shown`` of ``total``),
     the verdict counts of all."""
-    def closeness(c) -> float:
-        tolerance = (ds["equation_tolerance"].sel(case=c) if "equation_tolerance" in ds
+    per_case = "equation_tolerance" in ds        # older datasets: one tolerance for all
+
+    def tolerance(c) -> float:
+        return float(ds["equation_tolerance"].sel(case=c) if per_case
                      else ds.attrs["equation_tolerance"])
+
+    def closeness(c) -> float:
         return max(float(ds["relative_energy_residual"].sel(case=c))
                    / ds.attrs["energy_tolerance"],
-                   float(ds["max_equation_residual"].sel(case=c)) / float(tolerance))
+                   float(ds["max_equation_residual"].sel(case=c)) / tolerance(c))
 
     cases = list(ds["case"].values)
     if len(cases) > TABLE_CASES:
@@ -168,16 +172,15 @@ def balance_tables(ds) -> dict:
              "n_steps": int(ds["n_steps"].sel(case=c)),
              "energy": _sci(ds["relative_energy_residual"].sel(case=c)),
              "equation": _sci(ds["max_equation_residual"].sel(case=c)),
-             "equation_tolerance": (_sci(ds["equation_tolerance"].sel(case=c))
-                                    if "equation_tolerance" in ds else
-                                    f"{ds.attrs['equation_tolerance']:.0e}"),
+             "equation_tolerance": _sci(tolerance(c)) if per_case else f"{tolerance(c):.0e}",
              "first": _sci(ds["first_step_equation_residual"].sel(case=c)),
              "energy_verdict": str(ds["energy_verdict"].sel(case=c).values),
              "equation_verdict": str(ds["equation_verdict"].sel(case=c).values)}
             for c in cases]
     verdicts = [str(v) for name in ("energy_verdict", "equation_verdict")
                 for v in ds[name].values]
-    return {"rows": rows, "shown": len(rows), "total": int(ds["case"].size), "energy_tolerance": f"{ds.attrs['energy_tolerance']:.0e}",
+    return {"rows": rows, "shown": len(rows), "total": int(ds["case"].size),
+            "energy_tolerance": f"{ds.attrs['energy_tolerance']:.0e}",
             "equation_tolerance": f"{ds.attrs['equation_tolerance']:.0e}",
             "equation_round_off": f"{ds.attrs.get('equation_round_off', 1000.0):g}",
             "energy_max": _sci(ds["relative_energy_residual"].max()),
