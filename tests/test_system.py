@@ -212,3 +212,44 @@ def test_structured_step_equals_the_assembled_matrices():
         ref = dense.apply(*x)
         np.testing.assert_allclose(fast.apply(*x), ref, rtol=1e-10,
                                    atol=1e-12 * np.abs(ref).max())
+
+
+def test_tip_transfer_moves_the_joint_centre_with_the_platform():
+    """T_m h_0 = Λᵀ(Δp + Δθ × r_m), paper Eq. (10), for arbitrary frames, arms and h_0."""
+    from elastokin.fe.assembly import tip_transfer
+    rng = np.random.default_rng(3)
+    frames = np.linalg.qr(rng.normal(size=(7, 5, 3, 3)))[0]
+    arms, h = rng.normal(size=(7, 5, 3)), rng.normal(size=(7, 5, 6))
+    moved = h[..., :3] + np.cross(h[..., 3:], arms)
+    expected = np.einsum("...ba,...b->...a", frames, moved)
+    np.testing.assert_allclose(np.einsum("...ai,...i->...a", tip_transfer(frames, arms), h),
+                               expected, rtol=0, atol=1e-14)
+
+
+def test_link_load_field_is_gravity_less_the_nominal_acceleration_at_the_nodes():
+    """The nodal field of the links' consistent loads is Λᵀ(g − a(s)) at each mass node, a(s)
+    the nominal acceleration of the material point at distance s from A_m (docs/model.md §2),
+    and its slope along the link, −Λᵀ ë, sits on the angle DOF θ_z = v′ and θ_y = −w′."""
+    from elastokin.fe import elements
+    case = elastokin.load_case(REFERENCE, ["trajectory.duration=0.05"])
+    t = case.integration.time_step * np.arange(40)
+    poses = solver.nominal_motion(case, t)
+    kin, _ = solver.limb_kinematics(case, poses)
+    asm = solver.build_assembler(case, poses, kin)
+    link, frames = asm.link, asm.structure.frames
+    lay = elements.layout(link.kind)
+    n_nodes = len(link.node_fraction)
+    l_o = case.mechanism.cylinder_length
+    s = l_o + (kin.length - l_o)[..., None] * link.node_fraction
+    field = case.mechanism.gravity - kin.point_acceleration(s)
+    expected = np.einsum("tlba,tlnb->tlna", frames, field)
+    load = asm.structure.link_load_field[..., :n_nodes * lay.dofs_per_node]
+    load = load.reshape(*load.shape[:2], n_nodes, lay.dofs_per_node)
+    np.testing.assert_allclose(load[..., lay.displacement_dofs], expected, rtol=1e-13,
+                               atol=1e-13 * np.abs(expected).max())
+    slope = np.einsum("tlba,tlb->tla", frames, -kin.direction_acceleration)
+    np.testing.assert_array_equal(load[..., lay.index("theta_z")],
+                                  np.broadcast_to(slope[..., None, 1], load.shape[:3]))
+    np.testing.assert_array_equal(load[..., lay.index("theta_y")],
+                                  np.broadcast_to(-slope[..., None, 2], load.shape[:3]))
+    assert not asm.structure.link_load_field[..., n_nodes * lay.dofs_per_node:].any()

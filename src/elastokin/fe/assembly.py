@@ -242,20 +242,15 @@ def local_frames(direction: np.ndarray) -> np.ndarray:
     return np.stack([e, y, z], axis=-1)
 
 
-def skew(v: np.ndarray) -> np.ndarray:
-    """[v]×, the cross-product matrix of v (..., 3): (..., 3, 3)."""
-    S = np.zeros(v.shape + (3,))
-    S[..., 0, 1], S[..., 0, 2], S[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
-    return S - np.swapaxes(S, -1, -2)
-
-
 def tip_transfer(frames: np.ndarray, arms: np.ndarray) -> np.ndarray:
     """T_m (..., 3, 6): the local displacement of S_m from h_0 = (Δp, Δθ), paper (10).
 
-    u_S = Δp + Δθ × r_m = [I, −[r_m]×] h_0 in the fixed frame, then rotated into the link frame.
+    u_S = Δp + Δθ × r_m = [I, −[r_m]×] h_0 in the fixed frame, then rotated into the link frame:
+    T_m = [Fᵀ, −Fᵀ[r_m]×], whose row a is (f_a, r_m × f_a) for the frame's axis f_a, since
+    f_a · (Δθ × r_m) = (r_m × f_a) · Δθ.
     """
-    G = np.concatenate([np.broadcast_to(np.eye(3), arms.shape + (3,)), -skew(arms)], axis=-1)
-    return np.einsum("...ba,...bc->...ac", frames, G)
+    axes = np.swapaxes(frames, -1, -2)                 # row a: the link axis f_a, fixed frame
+    return np.concatenate([axes, cross(arms[..., None, :], axes)], axis=-1)
 
 
 @dataclass(frozen=True, eq=False)
@@ -294,28 +289,30 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     transfer = tip_transfer(frames, kin.arm)
 
     # Nominal acceleration of the link's material points: linear in the distance s from A_m,
-    # a(s) = L̈ e + 2 L̇ ė + s ë (docs/model.md §2), so nodal values and one slope describe it exactly.
+    # a(s) = L̈ e + 2 L̇ ė + s ë (docs/model.md §2), so nodal values and one slope describe it
+    # exactly. In the link frame g − a(s) = c − s d, with c = Fᵀ(g − L̈ e − 2 L̇ ė) and d = Fᵀ ë
+    # per limb and instant: no vector per node is formed in the fixed frame.
     s_nodes = l_o + exposed[..., None] * link.node_fraction          # (n_t, n_l, n_nodes)
-    a_nodes = kin.point_acceleration(s_nodes)
-    field = mechanism.gravity - a_nodes                                # (n_t, n_l, n_nodes, 3)
-    # einsum, not stacks of (3, 3) @ (3, 1) matmuls: those are many times slower
-    field_local = np.einsum("tlba,tlnb->tlna", frames, field)
-    slope_local = np.einsum("tlba,tlb->tla", frames, -kin.direction_acceleration)
+    rigid = mechanism.gravity - (kin.length_acceleration[..., None] * kin.direction
+                                 + 2.0 * kin.length_rate[..., None] * kin.direction_rate)
+    c = np.einsum("tlba,tlb->tla", frames, rigid)
+    d = np.einsum("tlba,tlb->tla", frames, kin.direction_acceleration)
 
     lay = elements.layout(link.kind)
     dpn = lay.dofs_per_node
-    load = np.zeros(field_local.shape[:3] + (dpn,))
-    load[..., lay.displacement_dofs] = field_local
-    # the field's slope d/dx onto the angle DOF: θ_z = v′, θ_y = −w′
-    load[..., lay.index("theta_z")] = slope_local[..., None, 1]
-    load[..., lay.index("theta_y")] = -slope_local[..., None, 2]
-    # the joint node carries no mass: no load
-    link_load = _padded(load.reshape(load.shape[0], load.shape[1], -1), link.n_dof)
+    n_t, n_l, n_nodes = s_nodes.shape
+    link_load = np.zeros((n_t, n_l, link.n_dof))
+    load = link_load[..., :n_nodes * dpn]
+    load.shape = (n_t, n_l, n_nodes, dpn)   # a view of link_load (the joint node stays zero)
+    for axis, dof in enumerate(lay.displacement_dofs):
+        load[..., dof] = c[..., None, axis] - s_nodes * d[..., None, axis]
+    # the field's slope d/dx, −d, onto the angle DOF: θ_z = v′, θ_y = −w′
+    load[..., lay.index("theta_z")] = -d[..., None, 1]
+    load[..., lay.index("theta_y")] = d[..., None, 2]
 
     platform = mechanism.platform
     R = poses.rotation
-    I_world = np.einsum("tab,bc,tdc->tad", R, platform.inertia, R)
-    n_t = R.shape[0]
+    I_world = R @ platform.inertia @ np.swapaxes(R, -1, -2)
     M0 = np.zeros((n_t, 6, 6))
     M0[:, :3, :3] = platform.mass * np.eye(3)
     M0[:, 3:, 3:] = I_world
