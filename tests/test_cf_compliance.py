@@ -46,8 +46,8 @@ def cf_findings(path, tmp_path) -> dict[str, list[str]]:
 
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
-    """A case, its indicators-only form, a sweep of two cases, a Sobol dataset and a
-    workspace map, written by the project's writer."""
+    """A case (stored uncompressed, the default, and with zlib), its indicators-only form, a
+    sweep of two cases, a Sobol dataset and a workspace map, written by the project's writer."""
     root = tmp_path_factory.mktemp("cf")
     overrides = yaml.safe_load(TINY.read_text())["overrides"]
     study = build_study({"base_case": str(ROOT / "config" / "reference.yaml"),
@@ -58,8 +58,11 @@ def files(tmp_path_factory):
     names = list(study.cases)
     cases = run_chunk([study.case_settings(n) for n in names],
                       [root / f"{n}.nc" for n in names], log=lambda _: None)
+    zlib_settings = study.case_settings("base")
+    zlib_settings["output"] = {**zlib_settings.get("output", {}), "compression": "zlib"}
     sweep = study.sweep("mass")
-    out = {"case": cases[names.index("base")]}
+    out = {"case": cases[names.index("base")],
+           "case_zlib": run_chunk([zlib_settings], [root / "base_zlib.nc"], log=lambda _: None)[0]}
     out["sweep"] = write_dataset(
         combine_sweep([cases[names.index(c)] for c in sweep.cases], sweep), root / "sweep.nc")
     out["indicators"] = write_dataset(case_indicators(read_dataset(out["case"])),
@@ -78,7 +81,8 @@ def files(tmp_path_factory):
     return out
 
 
-@pytest.mark.parametrize("kind", ["case", "sweep", "indicators", "sobol", "workspace"])
+@pytest.mark.parametrize("kind", ["case", "case_zlib", "sweep", "indicators", "sobol",
+                                  "workspace"])
 def test_a_cf_checker_finds_no_error(files, kind, tmp_path):
     findings = cf_findings(files[kind], tmp_path)
     for message in findings["medium"] + findings["low"]:
@@ -87,9 +91,11 @@ def test_a_cf_checker_finds_no_error(files, kind, tmp_path):
 
 
 def test_the_files_say_their_conventions_and_compress(files):
+    """Large arrays are deflated and shuffled, except in a case file that asks for none."""
     import netCDF4
 
     for kind, path in files.items():
+        compressed = kind != "case"
         with netCDF4.Dataset(path) as nc:
             assert nc.getncattr("Conventions") == CONVENTIONS, kind
             for attr in ("title", "history", "source", "references"):
@@ -98,7 +104,16 @@ def test_the_files_say_their_conventions_and_compress(files):
                 if name in nc.dimensions:
                     assert "_FillValue" not in var.ncattrs(), (kind, name)
                 if getattr(var.dtype, "kind", "") == "f" and var.size * 8 >= 4096:   # str: vlen
-                    assert var.filters()["zlib"] and var.filters()["shuffle"], (kind, name)
+                    filters = var.filters()
+                    assert (filters["zlib"], filters["shuffle"]) == (compressed,) * 2, (kind, name)
+
+
+def test_a_compressed_case_file_holds_the_same_numbers(files):
+    plain, deflated = read_dataset(files["case"]), read_dataset(files["case_zlib"])
+    assert plain.attrs["configuration"] != deflated.attrs["configuration"]
+    for name, var in plain.variables.items():
+        np.testing.assert_array_equal(var.values, deflated[name].values, err_msg=name)
+    assert files["case_zlib"].stat().st_size < files["case"].stat().st_size
 
 
 def test_the_sweep_keeps_the_cases_global_attributes(files):

@@ -120,7 +120,7 @@ def _run(args) -> None:
         result = simulate(case, progress=progress)
     _warn(caught)
     with phase(f"{case.name}: writing {args.output}"):
-        path = write_dataset(to_dataset(case, result), args.output)
+        path = write_dataset(to_dataset(case, result), args.output, case.output.compression)
     if args.quiet:
         return
     peak = result.equivalent_stress.max()

@@ -97,7 +97,8 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
         try:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
-                ds = run(build_case(case_settings))
+                case = build_case(case_settings)
+                ds = run(case)
         except ElastokinError as exc:
             log(f"elastokin: error: {name}: {exc}")
             failed.append(exc)
@@ -109,7 +110,7 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
         line = summary(ds, time.perf_counter() - start)
         if reduce:
             ds = case_indicators(ds)
-        written.append(write_dataset(ds, output))
+        written.append(write_dataset(ds, output, case.output.compression))
         if cache is not None:
             for old in Path(cache).glob(f"{name}.*.nc"):
                 old.unlink(missing_ok=True)

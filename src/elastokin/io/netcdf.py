@@ -3,7 +3,9 @@
 Every file the project writes follows the CF conventions (checked by
 ``tests/test_cf_compliance.py``): the global attributes of :func:`global_attributes`, udunits
 units, no fill value on coordinates, numeric arrays of :data:`COMPRESS_FROM` bytes or more
-compressed (zlib level 1 with shuffle, which makes a case file about a third smaller).
+compressed (zlib level 1 with shuffle, which makes a case file about a third smaller), except
+where the writer asks for none: a case file by default (case key ``output.compression``),
+because deflate is most of the time it takes to write one.
 
 A time of the motion (a variable with ``standard_name: time``) is a duration in s in memory. CF
 identifies a time coordinate by a reference date in its units, and the motion has no date: on
@@ -37,8 +39,11 @@ TIME_EPOCH = "1970-01-01 00:00:00"
 
 _TIME_UNITS = f"s since {TIME_EPOCH}"
 # level 1: a case file of 5,000 steps takes 96 ms to write at level 1 and 114 ms at level 4,
-# and its size differs by 1 % (2.91 MB against 2.88 MB; uncompressed 4.19 MB)
+# and its size differs by 1 % (2.91 MB against 2.88 MB; uncompressed 4.19 MB, written in
+# 20 ms); the filters netCDF-C builds without plugins: deflate and shuffle
 _COMPRESSION = {"zlib": True, "complevel": 1, "shuffle": True}
+COMPRESSIONS = ("none", "zlib")
+"""The ways :func:`write_dataset` stores arrays."""
 COMPRESS_FROM = 4096
 """Arrays of at least this many bytes are compressed; a smaller one would gain less than its
 chunk index costs (an indicators-only case grew by a third with all arrays compressed)."""
@@ -54,7 +59,7 @@ def global_attributes(title: str, history: str) -> dict:
             "references": REFERENCES, "created": created}
 
 
-def _cf_encoded(ds: xr.Dataset) -> tuple[xr.Dataset, dict]:
+def _cf_encoded(ds: xr.Dataset, compression: str = "zlib") -> tuple[xr.Dataset, dict]:
     """``ds`` as it goes to disk, with the encoding of each variable."""
     out = ds.copy(deep=False)
     if "Conventions" not in out.attrs:
@@ -66,7 +71,8 @@ def _cf_encoded(ds: xr.Dataset) -> tuple[xr.Dataset, dict]:
         # the file's layout is decided here, not inherited from the files a dataset was read from
         var.encoding = {}
         enc = {}
-        if var.ndim and var.dtype.kind in "fiu" and var.nbytes >= COMPRESS_FROM:
+        if (compression == "zlib" and var.ndim and var.dtype.kind in "fiu"
+                and var.nbytes >= COMPRESS_FROM):
             enc.update(_COMPRESSION)
         if name in out.coords and var.dtype.kind == "f":
             enc["_FillValue"] = None          # CF: a coordinate has no missing values
@@ -76,10 +82,13 @@ def _cf_encoded(ds: xr.Dataset) -> tuple[xr.Dataset, dict]:
     return out, encoding
 
 
-def write_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
+def write_dataset(ds: xr.Dataset, path: str | os.PathLike, compression: str = "zlib") -> Path:
     """Write ``ds`` to netCDF at ``path`` atomically (a crash never leaves a partial file there),
-    CF-1.10 and compressed (see the module's docstring)."""
-    out, encoding = _cf_encoded(ds)
+    CF-1.10, its arrays compressed (``compression="zlib"``, see the module's docstring) or not
+    (``"none"``)."""
+    if compression not in COMPRESSIONS:
+        raise ValueError(f"compression: expected one of {COMPRESSIONS}, got {compression!r}")
+    out, encoding = _cf_encoded(ds, compression)
     return atomic_write(path, lambda tmp: out.to_netcdf(tmp, engine="netcdf4",
                                                         encoding=encoding))
 

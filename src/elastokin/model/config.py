@@ -98,10 +98,12 @@ class Output:
     """What a case dataset keeps beyond its histories (case key ``output``).
 
     ``centre_line_every``: the links' deflected centre lines every this many steps and at the
-    last step (0: not kept).
+    last step (0: not kept). ``compression``: how the case file stores its arrays, ``none`` or
+    ``zlib`` (:func:`elastokin.io.netcdf.write_dataset`).
     """
 
     centre_line_every: int = 0
+    compression: str = "none"
 
 
 @dataclass(frozen=True, eq=False)

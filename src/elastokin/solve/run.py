@@ -26,7 +26,7 @@ def run(case: Case | str | Path, output: str | Path | None = None, progress=None
         case = load_case(case)
     ds = to_dataset(case, simulate(case, progress=progress))
     if output is not None:
-        write_dataset(ds, output)
+        write_dataset(ds, output, case.output.compression)
     return ds
 
 

@@ -179,6 +179,11 @@ properties:
         description: >
           keep the links' deflected centre lines (fixed frame) every this many steps and at
           the last step (0, the default: not kept)
+      compression:
+        enum: [none, zlib]
+        description: >
+          how the case file stores its arrays: none (the default; fastest to write and read) or
+          zlib (deflate level 1 with shuffle; a third smaller, about five times slower to write)
   model:
     type: object
     additionalProperties: false
