@@ -13,7 +13,7 @@ import json
 import numpy as np
 import pandas as pd
 import xarray as xr
-from scipy.signal import butter, filtfilt
+from scipy.signal import butter, sosfiltfilt
 
 from ..io.netcdf import global_attributes
 from ..quantities import ERROR_QUANTITIES
@@ -190,8 +190,11 @@ def dynamic_share(ds, trim: float = 0.05):
         cutoff = float(f1.values[idx]) / 4
         if not cutoff < 0.25 / dt:
             return None
-        b, a = butter(4, cutoff * 2 * dt)
-        quasi_v = np.gradient(filtfilt(b, a, errors["displacement_error"][idx], axis=0), dt,
+        # second-order sections: at the cut-offs of slender links (Wn ~ 1e-5) the transfer
+        # function's coefficients lose every digit (b ~ Wn⁴) and its initial state can be
+        # exactly singular
+        sos = butter(4, cutoff * 2 * dt, output="sos")
+        quasi_v = np.gradient(sosfiltfilt(sos, errors["displacement_error"][idx], axis=0), dt,
                               axis=0)
         quasi = (quasi_v, np.gradient(quasi_v, dt, axis=0))
         for k, q in enumerate(("velocity_error", "acceleration_error")):
