@@ -143,11 +143,11 @@ def rows_applied(X: np.ndarray, rows: np.ndarray, sparse, dense_limit: int) -> n
 
 
 @lru_cache(maxsize=64)
-def _sparse_blocks(link, quantity: str, order: int):
-    """:func:`_power_blocks` as a ``scipy.sparse`` array (for long links)."""
+def _sparse_blocks(link, requests: tuple[tuple[str, int], ...]):
+    """:func:`_stacked_blocks` as a ``scipy.sparse`` array (for long links)."""
     import scipy.sparse
 
-    return scipy.sparse.csr_array(_power_blocks(link, quantity, order)[1])
+    return scipy.sparse.csr_array(_stacked_blocks(link, requests)[1])
 
 
 @lru_cache(maxsize=64)
@@ -162,20 +162,37 @@ def _power_blocks(link, quantity: str, order: int) -> tuple[np.ndarray, np.ndarr
     return powers.astype(float), blocks
 
 
-def recovered(link, quantity: str, zeta: np.ndarray, Le: np.ndarray, order: int,
-              dense_limit: int) -> np.ndarray:
+@lru_cache(maxsize=64)
+def _stacked_blocks(link, requests: tuple[tuple[str, int], ...]
+                    ) -> tuple[tuple[np.ndarray, ...], np.ndarray]:
+    """The :func:`_power_blocks` of every (quantity, order) of ``requests`` stacked: (the
+    powers of each, all blocks (Σ P n_s, N)), so that the link vectors meet them in one
+    product."""
+    parts = [_power_blocks(link, quantity, order) for quantity, order in requests]
+    return tuple(powers for powers, _ in parts), np.concatenate([b for _, b in parts])
+
+
+def recovered(link, requests, zeta: np.ndarray, Le: np.ndarray, dense_limit: int
+              ) -> dict[str, np.ndarray]:
     """Σ_i R_si ζ_i L_e^(d_i − order) at the stations (..., n_s) of link vectors zeta (..., N)
-    with element lengths Le (...,), m, R the recovery matrix of ``quantity`` of ``link`` (a
-    :class:`~elastokin.fe.assembly.LinkModel`): a strain, or "shear " + a curvature, the shear
-    part of a Timoshenko curvature.
+    with element lengths Le (...,), m, for each (quantity, order) of ``requests``, R the
+    recovery matrix of ``quantity`` of ``link`` (a :class:`~elastokin.fe.assembly.LinkModel`):
+    a strain, or "shear " + a curvature, the shear part of a Timoshenko curvature. Returns
+    {quantity: (..., n_s)}.
 
     The derivative orders d_i take two or three values, so the rows are split by the power of
-    L_e they need and applied in one product, then weighted by a few powers per link: no
-    power or scaling of the (long) link vectors themselves (:func:`rows_applied` up to
-    ``dense_limit`` link DOF).
+    L_e they need, the rows of every quantity applied in one product, then weighted by a few
+    powers per link: no power or scaling of the (long) link vectors themselves
+    (:func:`rows_applied` up to ``dense_limit`` link DOF).
     """
-    powers, blocks = _power_blocks(link, quantity, order)
-    Y = rows_applied(zeta, blocks, lambda: _sparse_blocks(link, quantity, order), dense_limit)
-    Y = Y.reshape(*zeta.shape[:-1], powers.size, -1)
-    return np.einsum("...p,...ps->...s", Le[..., None] ** powers, Y)
+    requests = tuple((quantity, int(order)) for quantity, order in requests)
+    powers, blocks = _stacked_blocks(link, requests)
+    Y = rows_applied(zeta, blocks, lambda: _sparse_blocks(link, requests), dense_limit)
+    n_s = link.station_fraction.size
+    out, first = {}, 0
+    for (quantity, _), p in zip(requests, powers, strict=True):
+        part = Y[..., first:first + p.size * n_s].reshape(*zeta.shape[:-1], p.size, n_s)
+        out[quantity] = np.einsum("...p,...ps->...s", Le[..., None] ** p, part)
+        first += p.size * n_s
+    return out
 

@@ -440,9 +440,10 @@ class SystemAssembler:
             return out
         zeta = self.link_dofs(q, k)
         Le = self.structure.element_length[k]
-        out = {quantity: recovered(self.link, quantity, zeta, Le, order,
-                                   _DENSE_PRODUCT_LIMIT)
-               for quantity, order in STRAIN_ORDERS.items()}
+        requests = list(STRAIN_ORDERS.items())
+        if self.link.shear is not None:
+            requests += [("shear curvature_v", 2), ("shear curvature_w", 2)]
+        out = recovered(self.link, requests, zeta, Le, _DENSE_PRODUCT_LIMIT)
         if self.link.shear is not None:
             # Timoshenko curvature θ′ = v″_EB / (1 + Φ) + Φ/(1 + Φ) (θ_b − θ_a)/L_e
             from .timoshenko import shear_parameter
@@ -450,8 +451,7 @@ class SystemAssembler:
             phi = shear_parameter(self.link.props, self.link.shear.kappa,
                                   self.structure.element_length[k])
             for quantity, field in (("curvature_v", "bending_v"), ("curvature_w", "bending_w")):
-                shear = recovered(self.link, "shear " + quantity, zeta, Le, 2,
-                                  _DENSE_PRODUCT_LIMIT)
+                shear = out.pop("shear " + quantity)
                 out[quantity] = (out[quantity] + phi[field][..., None] * shear) \
                     / (1.0 + phi[field][..., None])
         return out
