@@ -16,6 +16,7 @@ for chunk_name, chunk_cases in STUDY.chunks.items():
             [case_path(name) for name in chunk_cases],
         log:
             f"results/logs/cases/{chunk_name}.log",
+        priority: CASES_PRIORITY
         threads: 1
         resources:
             runtime=10 + 2 * len(chunk_cases),

@@ -24,6 +24,7 @@ for group_name, group_sweeps in STUDY.sweep_groups.items():
             ],
         log:
             f"results/logs/sweeps/{group_name}.log",
+        priority: SWEEPS_PRIORITY
         threads: 1
         params:
             sweeps=[STUDY.sweep(sweep).as_dict() for sweep in group_sweeps],
@@ -40,6 +41,7 @@ rule indicator_table:
         "results/tables/indicators.csv",
     log:
         "results/logs/indicators.log",
+    priority: SWEEPS_PRIORITY
     threads: 1
     params:
         source=SOURCE["study"],
@@ -57,6 +59,7 @@ rule claims:
         readings_csv="results/tables/claims_by_reading.csv",
     log:
         "results/logs/claims.log",
+    priority: SWEEPS_PRIORITY
     threads: 1
     params:
         sweep_parameters=STUDY.sweep_parameters(),
