@@ -157,8 +157,9 @@ def all_targets():
 
 # Job priorities. A study's longest chain is a chunk of cases -> its sweeps -> the indicator
 # table -> the claims -> the report: its jobs go first whenever they are ready, and the fixed
-# chapters (the validation studies, VALIDATION_PRIORITY) fill the cores around them. With the
-# validation first, the cases of a 101-case study started 13 s late and the study took 83 s
-# instead of 70 s.
+# chapters (the validation studies) fill the cores around them, and the figures (priority 0)
+# come last. With the validation first, the cases of a 101-case study started 13 s late and
+# the study took 83 s instead of 70 s.
 CASES_PRIORITY = 30
 SWEEPS_PRIORITY = 20
+VALIDATION_PRIORITY = 10

@@ -4,11 +4,10 @@
 # (elastokin.validation), and their figures (elastokin.present.validation_figures). The sizes of the studies
 # are the study's `report.validation` (config/README.md).
 VALIDATION = STUDY.report.get("validation") or {}
-# The fixed-pose and convergence studies need no case: scheduled after the cases and sweeps
-# (CASES_PRIORITY, SWEEPS_PRIORITY in common.smk) but before the figures, they and their
-# figures fill the cores while the cases run instead of waiting at the end of the study with
-# the report; the balances and the energy balance figure, short, go before the figures.
-VALIDATION_PRIORITY = 10
+# The fixed-pose and convergence studies need no case. At VALIDATION_PRIORITY (common.smk),
+# after the cases and sweeps but before the figures, they and their figures fill the cores
+# around the cases instead of waiting at the end of the study with the report; the balances
+# and the energy balance figure, short, go before the figures.
 VALIDATION_DATA = {
     "opensees": "results/validation/opensees.nc",
     "mesh": "results/validation/mesh_convergence.nc",

@@ -289,13 +289,12 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     transfer = tip_transfer(frames, kin.arm)
 
     # Nominal acceleration of the link's material points: linear in the distance s from A_m,
-    # a(s) = L̈ e + 2 L̇ ė + s ë (docs/model.md §2), so nodal values and one slope describe it
-    # exactly. In the link frame g − a(s) = c − s d, with c = Fᵀ(g − L̈ e − 2 L̇ ė) and d = Fᵀ ë
-    # per limb and instant: no vector per node is formed in the fixed frame.
+    # a(s) = L̈ e + 2 L̇ ė + s ë (docs/model.md §2, kin.point_acceleration), so nodal values
+    # and one slope describe it exactly. In the link frame g − a(s) = c − s d, with
+    # c = Fᵀ(g − L̈ e − 2 L̇ ė) and d = Fᵀ ë per limb and instant: no vector per node is
+    # formed in the fixed frame.
     s_nodes = l_o + exposed[..., None] * link.node_fraction          # (n_t, n_l, n_nodes)
-    rigid = mechanism.gravity - (kin.length_acceleration[..., None] * kin.direction
-                                 + 2.0 * kin.length_rate[..., None] * kin.direction_rate)
-    c = np.einsum("tlba,tlb->tla", frames, rigid)
+    c = np.einsum("tlba,tlb->tla", frames, mechanism.gravity - kin.sliding_acceleration)
     d = np.einsum("tlba,tlb->tla", frames, kin.direction_acceleration)
 
     lay = elements.layout(link.kind)

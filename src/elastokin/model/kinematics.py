@@ -88,6 +88,13 @@ class LimbKinematics:
         """Number of limbs m."""
         return self.base_points.shape[0]
 
+    @property
+    def sliding_acceleration(self) -> np.ndarray:
+        """(n, m, 3) ``L'' e + 2 L' e'``, m/s^2: the part of :meth:`point_acceleration` that
+        does not depend on the point's distance s from A_m (the rest is ``s e''``)."""
+        return (self.length_acceleration[..., None] * self.direction
+                + 2.0 * self.length_rate[..., None] * self.direction_rate)
+
     def point_acceleration(self, s: ArrayLike) -> np.ndarray:
         """Nominal acceleration of material points of the extensible link.
 
@@ -119,11 +126,8 @@ class LimbKinematics:
             ) from None
         # Per-limb quantities gain one axis per trailing point axis of s before the vector axis.
         expand = (slice(None), slice(None)) + (None,) * len(extra)
-        return (
-            (self.length_acceleration[..., None] * self.direction)[expand]
-            + (2.0 * self.length_rate[..., None] * self.direction_rate)[expand]
-            + s_b[..., None] * self.direction_acceleration[expand]
-        )
+        return (self.sliding_acceleration[expand]
+                + s_b[..., None] * self.direction_acceleration[expand])
 
 
 def _as_points(value: ArrayLike, name: str) -> np.ndarray:
