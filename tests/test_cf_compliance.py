@@ -1,5 +1,5 @@
 """Every dataset the project writes is CF-1.10: a CF checker finds no error in a case, its
-indicators-only form, a sweep, a Sobol dataset and a workspace map, all of the tiny study's
+indicators-only form, a chunk's summary of cases, a sweep, a Sobol dataset and a workspace map, all of the tiny study's
 settings (config/tiny.yaml: a 0.1 s path on a coarse mesh).
 
 The checker is the IOOS compliance-checker (6.1, its ``cf:1.10`` suite, with the CF standard
@@ -57,11 +57,12 @@ def files(tmp_path_factory):
                              "long_name": "platform mass"}}}}})
     names = list(study.cases)
     cases = run_chunk([study.case_settings(n) for n in names],
-                      [root / f"{n}.nc" for n in names], log=lambda _: None)
+                      [root / f"{n}.nc" for n in names], log=lambda _: None,
+                      summary=root / "summary.nc")
     zlib_settings = study.case_settings("base")
     zlib_settings["output"] = {**zlib_settings.get("output", {}), "compression": "zlib"}
     sweep = study.sweep("mass")
-    out = {"case": cases[names.index("base")],
+    out = {"case": cases[names.index("base")], "summary": root / "summary.nc",
            "case_zlib": run_chunk([zlib_settings], [root / "base_zlib.nc"], log=lambda _: None)[0]}
     out["sweep"] = write_dataset(
         combine_sweep([cases[names.index(c)] for c in sweep.cases], sweep), root / "sweep.nc")
@@ -81,7 +82,7 @@ def files(tmp_path_factory):
     return out
 
 
-@pytest.mark.parametrize("kind", ["case", "case_zlib", "sweep", "indicators", "sobol",
+@pytest.mark.parametrize("kind", ["case", "case_zlib", "summary", "sweep", "indicators", "sobol",
                                   "workspace"])
 def test_a_cf_checker_finds_no_error(files, kind, tmp_path):
     findings = cf_findings(files[kind], tmp_path)

@@ -1,9 +1,11 @@
-"""Many cases per process: the chunks of a study, the case cache, and cases that store their
-indicators only.
+"""Many cases per process: the chunks of a study, the case cache, cases that store their
+indicators only, and the chunks' summaries.
 
 Truths: the chunks partition the cases (each once, at most ``chunk_size`` a chunk, sizes equal
 to within one), a changed value changes one chunk; a case that keeps its indicators only gives
-the same indicator table as its full dataset; a failing case of a chunk loses no other case.
+the same indicator table as its full dataset; a failing case of a chunk loses no other case; a
+chunk's summary holds each case's indicators as its case file gives them, so a sweep and the
+balances read from summaries equal those read from the case files.
 """
 
 import numpy as np
@@ -15,6 +17,7 @@ from test_workflow import ROOT, TINY
 
 from elastokin.errors import ConfigError, WorkspaceError
 from elastokin.io.netcdf import read_dataset
+from elastokin.io.summaries import read_summaries
 from elastokin.pipeline import run_chunk
 from elastokin.study.indicators import indicator_table
 from elastokin.study.spec import BASE, build_study
@@ -83,9 +86,11 @@ def chunk(tmp_path_factory):
     names = list(study.cases)
     root = tmp_path_factory.mktemp("chunk")
     settings = [study.case_settings(n) for n in names]
-    full = run_chunk(settings, [root / "full" / f"{n}.nc" for n in names], log=lambda _: None)
+    full = run_chunk(settings, [root / "full" / f"{n}.nc" for n in names], log=lambda _: None,
+                     summary=root / "full.nc")
     small = run_chunk(settings, [root / "small" / f"{n}.nc" for n in names],
-                      [study.stores_indicators_only(n) for n in names], log=lambda _: None)
+                      [study.stores_indicators_only(n) for n in names], log=lambda _: None,
+                      summary=root / "small.nc")
     return study, names, full, small
 
 
@@ -187,3 +192,58 @@ def test_a_sweep_of_indicators_reads_only_what_its_indicators_need(chunk):
     assert set(a.attrs) == set(b.attrs)
     for key in set(a.attrs) - {"history", "created"}:
         np.testing.assert_array_equal(a.attrs[key], b.attrs[key], err_msg=key)
+
+
+def _without_history(ds):
+    return ds.assign_attrs(history="", created="")
+
+
+def test_a_chunks_summary_holds_each_cases_indicators(chunk):
+    # the indicators-only case files are the summary's datasets, exactly; a full case file
+    # gives them by case_indicators (the definition), up to the time it was reduced
+    from elastokin.study.indicators import case_indicators
+
+    study, names, full, small = chunk
+    for kind, paths in (("small", small), ("full", full)):
+        summary = read_summaries([paths[0].parents[1] / f"{kind}.nc"])
+        assert list(summary) == names
+        for name, path in zip(names, paths):
+            ds = read_dataset(path)
+            if kind == "small" and study.stores_indicators_only(name):
+                xr.testing.assert_identical(summary[name], ds)
+            else:
+                xr.testing.assert_identical(_without_history(summary[name]),
+                                            _without_history(case_indicators(ds)))
+
+
+def test_a_sweep_and_the_balances_from_summaries_equal_those_from_case_files(chunk):
+    study, names, full, small = chunk
+    sweep = study.sweep("grid")
+    for kind, paths in (("full", full), ("small", small)):
+        summary = read_summaries([paths[0].parents[1] / f"{kind}.nc"])
+        files = dict(zip(names, paths))
+        # a sweep of indicators (here: more cases than its histories limit)
+        a, b = (combine_sweep([source[c] for c in sweep.cases], sweep, histories_max_cases=1)
+                for source in (files, summary))
+        xr.testing.assert_identical(_without_history(a), _without_history(b))
+        pd.testing.assert_frame_equal(indicator_table(a, "grid"), indicator_table(b, "grid"))
+        xr.testing.assert_identical(balance_summary(paths, names),
+                                    balance_summary([summary[n] for n in names], names))
+
+
+def test_a_chunk_taken_from_the_cache_writes_the_same_summary(tmp_path):
+    study = _study([26.28, 36.28])
+    settings = [study.case_settings(n) for n in study.cases]
+    outputs = [tmp_path / "cases" / f"{n}.nc" for n in study.cases]
+    run_chunk(settings, outputs, cache=tmp_path / "cache", log=lambda _: None,
+              summary=tmp_path / "first.nc")
+    for path in outputs:
+        path.unlink()
+    lines = []
+    run_chunk(settings, outputs, cache=tmp_path / "cache", log=lines.append,
+              summary=tmp_path / "again.nc")
+    assert all("from the cache" in line for line in lines)
+    first, again = (read_summaries([tmp_path / f]) for f in ("first.nc", "again.nc"))
+    assert list(first) == list(again) == list(study.cases)
+    for name in first:
+        xr.testing.assert_identical(_without_history(first[name]), _without_history(again[name]))

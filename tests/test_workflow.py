@@ -11,11 +11,13 @@ import zlib
 from pathlib import Path
 
 import pytest
+import xarray as xr
 import yaml
 
-from elastokin.io.netcdf import read_dataset
+from elastokin.io.netcdf import read_dataset, write_dataset
 from elastokin.present.validation_figures import VALIDATION_FIGURES
 from elastokin.study.spec import load_study
+from elastokin.validation.convergence import balance_summary
 
 ROOT = Path(__file__).parents[1]
 TINY = ROOT / "config" / "tiny.yaml"
@@ -64,6 +66,7 @@ def test_every_expected_file_exists(tiny):
                  results / "figures" / "workspace_map.svg"]
     expected += [results / "modes" / "base.nc", results / "figures" / "mode_shapes.png",
                  results / "figures" / "mode_shapes.svg"]
+    expected += [results / "chunks" / f"{chunk}.nc" for chunk in study.chunks]
     missing = [str(p.relative_to(workdir)) for p in expected if not p.is_file()]
     assert not missing
     # base, one more mass, one more link material, and the sensitivity sample's 8 x (2 + 2)
@@ -140,6 +143,11 @@ def test_validation_chapter_at_the_tiny_sizes_passes(tiny):
         assert set(ds["check_verdict"].values) <= {"pass", "info"}
     balances = read_dataset(results / "balances.nc")
     assert sorted(balances["case"].values) == sorted(study.cases)
+    # read from the chunks' summaries: the same as from the case files
+    cases = list(balances["case"].values)
+    xr.testing.assert_identical(balances, read_dataset(write_dataset(balance_summary(
+        [workdir / "results" / "cases" / f"{c}.nc" for c in cases], cases).assign_attrs(
+            balances.attrs), workdir / "balances_from_case_files.nc")))
     assert set(balances["energy_verdict"].values) == set(balances["equation_verdict"].values) \
         == {"pass"}
     html = (workdir / "results" / "report" / "report.html").read_text()

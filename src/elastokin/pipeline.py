@@ -25,7 +25,8 @@ from .io.netcdf import write_dataset
 from .io.pools import POOL_OPTIONS, one_thread_per_worker
 from .io.tables import write_table
 from .model.config import build_case
-from .solve.run import run, summary
+from .solve.run import run
+from .solve.run import summary as case_summary
 from .study.claims import evaluate_readings, write_claims, write_readings
 from .study.indicators import case_indicators, indicator_table
 from .study.readings import AS_CONFIGURED
@@ -59,7 +60,8 @@ def _link(source: Path, target: Path) -> None:
 
 
 def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] | None = None,
-              cache: str | Path | None = None, log=None) -> list[Path]:
+              cache: str | Path | None = None, log=None,
+              summary: str | Path | None = None) -> list[Path]:
     """Simulate the cases of one chunk in this process, one after the other: case ``i`` from
     its settings (plain data) into ``outputs[i]``, its full dataset or, where
     ``indicators_only[i]``, its indicators only (:func:`~elastokin.study.indicators.case_indicators`).
@@ -71,11 +73,20 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
     the chunk's outputs), the cases already done are not lost, and a rerun computes only what
     is missing. A failing case does not stop the others; the first error is raised at the end.
     ``log`` receives one line a case (default: the package's logger, at INFO).
+
+    With a ``summary`` path, the indicators of every case of the chunk
+    (:func:`~elastokin.study.indicators.case_indicators`, whatever the case stores) are also
+    written there, stacked in one file (:func:`~elastokin.io.summaries.write_summary`): the
+    steps that need every case of a large study read one file a chunk, not one a case. It is
+    written once every case is done.
     """
     import time
 
     from .errors import ElastokinError
+    from .io.netcdf import read_dataset
+    from .io.summaries import write_summary
     from .provenance import source_digest
+    from .study.indicators import indicator_sources
 
     log = log or logger.info
     if len(outputs) != len(settings):
@@ -84,6 +95,7 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
     indicators_only = indicators_only or [False] * len(settings)
     solver = source_digest("solver") if cache is not None else ""
     written, failed, said = [], [], set()
+    reduced = {}                      # each case's indicators (by name), for the summary
     for case_settings, output, reduce in zip(settings, outputs, indicators_only):
         output = Path(output)
         name = case_settings.get("name", output.stem)
@@ -92,6 +104,9 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
             _link(_cached(Path(cache), name, key), output)
             written.append(output)
             log(f"{name}: from the cache ({key}) -> {output}")
+            if summary is not None:
+                ds = read_dataset(output, indicator_sources)
+                reduced[name] = ds if ds.attrs.get("store") == "indicators" else case_indicators(ds)
             continue
         start = time.perf_counter()
         try:
@@ -107,9 +122,11 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
             if message not in said:        # a warning that every case shares, said once
                 said.add(message)
                 log(f"elastokin: warning: {message}")
-        line = summary(ds, time.perf_counter() - start)
+        line = case_summary(ds, time.perf_counter() - start)
+        if reduce or summary is not None:
+            reduced[name] = case_indicators(ds)
         if reduce:
-            ds = case_indicators(ds)
+            ds = reduced[name]
         written.append(write_dataset(ds, output, case.output.compression))
         if cache is not None:
             for old in Path(cache).glob(f"{name}.*.nc"):
@@ -118,6 +135,8 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
         log(f"{line} -> {output}{' (indicators)' if reduce else ''}")
     if failed:
         raise failed[0]
+    if summary is not None:
+        write_summary(reduced, summary, f"elastokin summary of {len(reduced)} cases")
     return written
 
 

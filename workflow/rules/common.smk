@@ -71,6 +71,21 @@ def case_path(name):
     return f"results/cases/{name}.nc"
 
 
+# the chunk that computes each case, and the summary of each chunk: the indicators of its
+# cases in one file (elastokin.io.summaries), which the steps that need every case of a large
+# study read instead of a file a case
+CHUNK_OF = {case: chunk for chunk, cases in STUDY.chunks.items() for case in cases}
+
+
+def summary_path(chunk):
+    return f"results/chunks/{chunk}.nc"
+
+
+def summary_paths(cases):
+    """The summaries of the chunks that compute ``cases``, each once, in the chunks' order."""
+    return list(dict.fromkeys(summary_path(CHUNK_OF[case]) for case in cases))
+
+
 def figure_paths(names, ext):
     return [f"results/figures/{name}.{ext}" for name in names]
 

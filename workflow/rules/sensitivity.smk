@@ -7,7 +7,8 @@ if STUDY.sensitivity is not None:
 
     rule sensitivity:
         input:
-            [case_path(name) for name in STUDY.sensitivity_cases],
+            # the indicators of the sample's cases, in the chunks' summaries
+            summary_paths(STUDY.sensitivity_cases),
         output:
             dataset="results/sensitivity/sobol.nc",
             ranking="results/tables/sobol_ranking.csv",
@@ -16,6 +17,7 @@ if STUDY.sensitivity is not None:
         threads: 1
         params:
             spec=spec_as_dict(STUDY.sensitivity),
+            cases=list(STUDY.sensitivity_cases),
             source=SOURCE["study"],
         script:
             "../scripts/sensitivity.py"

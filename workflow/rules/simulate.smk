@@ -3,7 +3,8 @@
 # loaded once a chunk. Each case stays a target of its own: asking for it runs its chunk. A
 # finished case is also kept in CASE_CACHE under the digest of its settings and the solver's
 # code: when a case of a chunk fails, Snakemake removes the chunk's outputs, but a rerun takes
-# the finished ones from the cache instead of computing them again.
+# the finished ones from the cache instead of computing them again. The chunk's summary holds
+# the indicators of all its cases in one file (common.smk).
 CASE_CACHE = "results/.cache/cases"
 
 
@@ -13,7 +14,8 @@ for chunk_name, chunk_cases in STUDY.chunks.items():
         name:
             f"simulate_{chunk_name}"
         output:
-            [case_path(name) for name in chunk_cases],
+            cases=[case_path(name) for name in chunk_cases],
+            summary=summary_path(chunk_name),
         log:
             f"results/logs/cases/{chunk_name}.log",
         priority: CASES_PRIORITY

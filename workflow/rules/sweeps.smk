@@ -10,12 +10,21 @@ for group_name, group_sweeps in STUDY.sweep_groups.items():
         name:
             f"sweeps_{group_name}"
         input:
-            list(
+            # a sweep of indicators (a large one) reads the chunks' summaries, one file a
+            # chunk; one that keeps its cases' histories reads their datasets
+            cases=list(
                 dict.fromkeys(
                     case_path(case)
                     for sweep in group_sweeps
+                    if not STUDY.sweep_of_indicators(sweep)
                     for case in STUDY.sweep(sweep).cases
                 )
+            ),
+            summaries=summary_paths(
+                case
+                for sweep in group_sweeps
+                if STUDY.sweep_of_indicators(sweep)
+                for case in STUDY.sweep(sweep).cases
             ),
         output:
             datasets=[f"results/sweeps/{sweep}.nc" for sweep in group_sweeps],
@@ -28,6 +37,7 @@ for group_name, group_sweeps in STUDY.sweep_groups.items():
         threads: 1
         params:
             sweeps=[STUDY.sweep(sweep).as_dict() for sweep in group_sweeps],
+            of_indicators=[STUDY.sweep_of_indicators(sweep) for sweep in group_sweeps],
             histories_max_cases=STUDY.execution["sweep_histories_max_cases"],
             source=SOURCE["study"],
         script:

@@ -71,7 +71,8 @@ rule validation_time_step:
 
 rule validation_balances:
     input:
-        [case_path(name) for name in STUDY.cases],
+        # the balance figures of every case are in the chunks' summaries, one file a chunk
+        summary_paths(STUDY.cases),
     output:
         VALIDATION_DATA["balances"],
     log:

@@ -93,14 +93,14 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike, compression: str = "z
                                                         encoding=encoding))
 
 
-def read_dataset(path: str | os.PathLike, variables=None) -> xr.Dataset:
+def read_dataset(path: str | os.PathLike, variables=None, group: str | None = None) -> xr.Dataset:
     """Read a dataset fully into memory (the file is closed on return); the times of the motion
     in s, as they were written.
 
     ``variables``, if given, is called with the unread dataset and returns the names of the
     variables to read (with their coordinates and the global attributes); the others are not
-    read from the file."""
-    with xr.open_dataset(path, engine="netcdf4", decode_times=False) as ds:
+    read from the file. ``group``: the netCDF group to read (the root by default)."""
+    with xr.open_dataset(path, engine="netcdf4", decode_times=False, group=group) as ds:
         if variables is not None:
             ds = ds[[name for name in variables(ds) if name in ds.data_vars]]
         ds = ds.load()

@@ -111,6 +111,15 @@ class Study:
             return True                 # a sample of many cases: its indicators only
         return self.execution["store"] == "indicators" and case != BASE
 
+    def sweep_of_indicators(self, name: str) -> bool:
+        """Whether the dataset of sweep ``name`` keeps its cases' indicators only (more than
+        ``execution.sweep_histories_max_cases`` cases, or a case that stores its indicators
+        only; :func:`~elastokin.study.sweeps.combine_sweep`): then the chunks' summaries hold
+        all it needs."""
+        cases = self.sweep(name).cases
+        return (len(cases) > self.execution["sweep_histories_max_cases"]
+                or any(self.stores_indicators_only(c) for c in cases))
+
     def sweep(self, name: str) -> Sweep:
         if name not in self.sweeps:
             raise ConfigError(f"sweep {name!r} is not in the study; its sweeps are: "
