@@ -38,15 +38,18 @@ def _case(name: str, n_times: int, end: float, scale: float) -> xr.Dataset:
 
 @pytest.fixture
 def datasets():
-    # two lengths of path (5 and 3 poses): two parts; the same length with other pose times
+    # two lengths of path (5 and 3 poses): two parts; the same length with other pose times;
+    # and a case with one more indicator (a model option): a third
+    extra = _case("e", 5, 1.0, 5.0)
+    extra["shear__max"] = ("limb", np.ones(5), {"units": "Pa", "long_name": "maximum shear"})
     return {"a": _case("a", 5, 1.0, 1.0), "b": _case("b", 3, 0.5, 2.0),
-            "c": _case("c", 5, 2.0, 3.0), "d": _case("d", 3, 0.5, 4.0)}
+            "c": _case("c", 5, 2.0, 3.0), "d": _case("d", 3, 0.5, 4.0), "e": extra}
 
 
 def test_each_case_reads_back_as_its_own_file_would(datasets, tmp_path):
     path = write_summary(datasets, tmp_path / "chunk.nc", "a test chunk")
     back = read_summaries([path])
-    assert list(back) == ["a", "c", "b", "d"]            # by part, each in its cases' order
+    assert list(back) == ["a", "c", "b", "d", "e"]      # by part, each in its cases' order
     for name, ds in datasets.items():
         alone = read_dataset(write_dataset(ds, tmp_path / f"{name}.nc"))
         xr.testing.assert_identical(back[name], alone)
@@ -59,11 +62,12 @@ def test_each_case_reads_back_as_its_own_file_would(datasets, tmp_path):
 def test_the_first_part_is_the_root_group_and_every_variable_says_its_units(datasets, tmp_path):
     path = write_summary(datasets, tmp_path / "chunk.nc", "a test chunk")
     with netCDF4.Dataset(path) as nc:
-        assert list(nc.groups) == ["part2"]
+        assert list(nc.groups) == ["part2", "part3"]
         assert nc.getncattr("Conventions") == "CF-1.10" and nc.getncattr("title")
         assert list(nc[SUMMARY_DIM][:]) == ["a", "c"]
         assert list(nc["part2"][SUMMARY_DIM][:]) == ["b", "d"]
-        for group in (nc, nc["part2"]):
+        assert list(nc["part3"][SUMMARY_DIM][:]) == ["e"] and "shear__max" in nc["part3"].variables
+        for group in (nc, nc["part2"], nc["part3"]):
             for name, var in group.variables.items():
                 assert "long_name" in var.ncattrs(), name
                 if getattr(var.dtype, "kind", "") == "f":           # str: vlen

@@ -10,9 +10,9 @@ Layout of a summary (CF-1.10, written atomically by :func:`write_summary`):
 
 - the datasets are stacked along the dimension :data:`SUMMARY_DIM` (``case``), whose
   coordinate holds the case names;
-- the datasets whose other dimensions have the sizes of the first one's are in the root group;
-  any others (cases of different durations, say) in one group for each other set of sizes,
-  ``part2``, ``part3``, …;
+- the datasets with the first one's layout (the sizes of their dimensions, their coordinates
+  and variables) are in the root group; any others (cases of other path lengths, or of a model
+  option with more indicators) in one group for each other layout, ``part2``, ``part3``, …;
 - the coordinates of each dataset (``modal_time``, ``mode``, …) are stacked like its variables,
   so cases whose coordinate values differ keep their own (the attribute ``case_coordinates``
   of each part names them; the coordinate of a dimension ``d`` is stored as
@@ -64,7 +64,10 @@ def _restored(value):
 
 
 def _layout(ds: xr.Dataset) -> tuple:
-    return tuple(sorted(ds.sizes.items())), tuple(ds.coords)
+    """What cases must share to be stacked: their coordinates' names, the sizes of their
+    dimensions and each variable's name and dimensions."""
+    return (tuple(ds.coords), tuple(sorted(ds.sizes.items())),
+            tuple((name, var.dims) for name, var in ds.variables.items()))
 
 
 def _stored(name: str, dims) -> str:
@@ -76,12 +79,12 @@ def _stored(name: str, dims) -> str:
 
 def stacked_parts(datasets: dict[str, xr.Dataset]) -> list[xr.Dataset]:
     """The datasets (by case name) stacked along :data:`SUMMARY_DIM`, one dataset for each
-    set of dimension sizes (and coordinate names), in the order the cases first come."""
+    layout (dimension sizes, coordinates, variables), in the order the cases first come."""
     by_layout: dict[tuple, list[str]] = {}
     for name, ds in datasets.items():
         by_layout.setdefault(_layout(ds), []).append(name)
     parts = []
-    for (_, coords), names in by_layout.items():
+    for (coords, *_), names in by_layout.items():
         group = [datasets[n] for n in names]
         first = group[0]
         variables = {
