@@ -134,13 +134,14 @@ def case_indicators(ds: xr.Dataset) -> xr.Dataset:
     """
     line = global_attributes(ds.attrs.get("title", ""), "reduced to its trend indicators")
     history = "\n".join(h for h in (ds.attrs.get("history", ""), line["history"]) if h)
-    out = xr.Dataset(attrs={**ds.attrs, "history": history, "store": "indicators"})
-    out["natural_frequency"] = ds["natural_frequency"]
+    variables = {"natural_frequency": ds["natural_frequency"]}
     for quantity, statistic, da, units in history_reductions(ds):
         da = da.drop_vars([c for c in da.coords if c not in da.dims])
-        out[indicator_variable(quantity, statistic)] = da.assign_attrs(
+        variables[indicator_variable(quantity, statistic)] = da.assign_attrs(
             units=units, long_name=f"{_STATISTIC_TEXT[statistic]} {_QUANTITY_TEXT[quantity]}",
             quantity=quantity, statistic=statistic)
+    # built at once: one assignment a variable aligned the dataset anew each time (26 ms a case)
+    out = xr.Dataset(variables, attrs={**ds.attrs, "history": history, "store": "indicators"})
     er = ds["equation_residual"].values
     time = ds["time"].values
     out.attrs.update({
