@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 import elastokin
 from elastokin.errors import SingularConfigurationError
@@ -115,6 +116,61 @@ def test_banded_arrow_refuses_a_matrix_that_is_not_positive_definite():
             bad.solve(np.ones(A.shape[0]))
         with pytest.raises(SingularConfigurationError, match="not positive definite"):
             bad.factor()
+
+
+def test_a_scaled_block_scattered_from_the_band_is_that_of_the_dense_matrix():
+    # the definition: (D A D)[idx, idx], D = diag(d), each lower entry (d_i A_ij) d_j, mirrored
+    rng = np.random.default_rng(17)
+    A, banded = random_banded_arrow(rng, leading_zero_rows=5)
+    d = rng.uniform(0.5, 2.0, A.shape[0])
+    for idx in (np.arange(A.shape[0]), np.sort(rng.choice(A.shape[0], 23, replace=False))):
+        block = banded.scaled_block(d, idx)
+        sub, di = A[np.ix_(idx, idx)], d[idx]
+        expected = np.tril(di[:, None] * sub * di)
+        expected = expected + np.tril(expected, -1).T
+        np.testing.assert_array_equal(block, expected)
+
+
+def test_a_coupling_across_labels_is_found_in_the_band_storage():
+    # the truth: a non-zero entry of the dense matrix between two labels
+    rng = np.random.default_rng(18)
+    A, banded = random_banded_arrow(rng, n_bodies=3, n=9, w=2)
+    n = A.shape[0]
+    for label in (np.zeros(n, int), np.arange(n) % 2, (np.arange(n) >= 6 + 9).astype(int)):
+        expected = bool(np.count_nonzero(A[label[:, None] != label[None, :]]))
+        assert banded.couples(label) is expected
+    # body 1 without coupling to the head: a block of its own
+    coupling = banded.coupling.copy()
+    coupling[1] = 0.0
+    free = BandedArrow(banded.head, coupling, banded.band)
+    label = np.zeros(n, int)
+    label[6 + 9:6 + 18] = 1
+    assert not free.couples(label) and banded.couples(label)
+
+
+def test_banded_and_dense_matrices_give_the_same_frequencies_bit_for_bit():
+    # one scaled pencil, formed from the band or from the dense matrix, and its blocks: body 1
+    # uncoupled from the head is a block of its own
+    from elastokin.solve.modal import UncoupledBlocks
+
+    rng = np.random.default_rng(19)
+    K, Kb = random_banded_arrow(rng, n_bodies=3, n=9, w=2)
+    M, Mb = random_banded_arrow(rng, n_bodies=3, n=9, w=2)
+    for Ab in (Kb, Mb):
+        Ab.coupling[1] = 0.0
+    K, M = Kb.to_dense(), Mb.to_dense()
+    blocks = UncoupledBlocks()
+    f_banded = natural_frequencies(Kb, Mb, 8, blocks=blocks)
+    assert [len(b) for b in blocks.blocks] == [24, 9]
+    np.testing.assert_array_equal(f_banded, natural_frequencies(K, M, 8))
+    # and the whole pencil's lowest, unsplit (LAPACK's generalized eigh)
+    whole = np.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)[:8]) / (2 * np.pi)
+    np.testing.assert_allclose(f_banded, whole, rtol=1e-10)
+    # a coupling at the next pose: the kept blocks no longer hold and are found anew
+    Kb.coupling[1, -1, 0] = 0.1
+    f = natural_frequencies(Kb, Mb, 8, blocks=blocks)
+    assert len(blocks.blocks) == 1
+    np.testing.assert_array_equal(f, natural_frequencies(Kb.to_dense(), M, 8))
 
 
 # --- the reference case: fast paths against the dense reference path ---------------------

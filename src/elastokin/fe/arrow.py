@@ -194,6 +194,24 @@ class BandedArrow(_ArrowLayout):
         return BandedArrow(d0[:, None] * self.head * d0, db[:, :, None] * self.coupling * d0,
                            db[:, :, None] * self.band * partner)
 
+    def scaled_block(self, d: np.ndarray, dofs: np.ndarray) -> np.ndarray:
+        """The dense block of diag(d) A diag(d) on the flat DOF ``dofs`` (ascending), scattered
+        from the band storage without forming the full matrix."""
+        from . import kernels
+
+        position = np.full(self.shape[0], -1, dtype=np.int64)
+        position[dofs] = np.arange(len(dofs))
+        return kernels.arrow_scaled_block(self.head, self.coupling, self.band,
+                                          np.ascontiguousarray(d, dtype=float), position,
+                                          len(dofs))
+
+    def couples(self, label: np.ndarray) -> bool:
+        """Whether a non-zero entry couples two DOF of different ``label`` (n,)."""
+        from . import kernels
+
+        return bool(kernels.arrow_couples(self.head, self.coupling, self.band,
+                                          np.ascontiguousarray(label, dtype=np.int64)))
+
     def to_arrow(self) -> ArrowMatrix:
         """The same matrix with dense bodies."""
         k, n, _ = self.band.shape

@@ -353,3 +353,67 @@ def arrow_matvec(head, coupling, band, x):
                 y[a] += B * xk[i]
             yk[i] += acc
     return y
+
+
+@njit(cache=True)
+def arrow_scaled_block(head, coupling, band, d, position, size):
+    """The dense block (size, size) of diag(d) A diag(d) on the DOF with ``position[g] >= 0``
+    (the flat index g of the head-then-bodies ordering goes to row and column
+    ``position[g]``): the entries of A between those DOF, scattered from its arrow storage,
+    each d_i A_ij d_j of the lower triangle (i ≥ j) in that order, mirrored. Exactly
+    symmetric, so equally in C or Fortran order."""
+    out = np.zeros((size, size))
+    h = head.shape[0]
+    for i in range(h):
+        p = position[i]
+        if p >= 0:
+            for j in range(i + 1):            # the lower triangle, mirrored: symmetric
+                q = position[j]
+                if q >= 0:
+                    v = d[i] * head[i, j] * d[j]
+                    out[p, q] = v
+                    out[q, p] = v
+    n_b, n, w1 = band.shape
+    for k in range(n_b):
+        offset = h + k * n
+        for i in range(n):
+            g = offset + i
+            p = position[g]
+            if p < 0:
+                continue
+            for j in range(h):
+                q = position[j]
+                if q >= 0:
+                    v = d[g] * coupling[k, i, j] * d[j]
+                    out[p, q] = v
+                    out[q, p] = v
+            for dd in range(min(w1, n - i)):
+                q = position[g + dd]
+                if q >= 0:
+                    v = d[g + dd] * band[k, i, dd] * d[g]
+                    out[q, p] = v
+                    out[p, q] = v
+    return out
+
+
+@njit(cache=True)
+def arrow_couples(head, coupling, band, label):
+    """Whether any non-zero entry of the arrow matrix couples two DOF of different ``label``
+    (flat head-then-bodies ordering)."""
+    h = head.shape[0]
+    for i in range(h):
+        for j in range(h):
+            if head[i, j] != 0.0 and label[i] != label[j]:
+                return True
+    n_b, n, w1 = band.shape
+    for k in range(n_b):
+        offset = h + k * n
+        for i in range(n):
+            g = offset + i
+            for j in range(h):
+                if coupling[k, i, j] != 0.0 and label[g] != label[j]:
+                    return True
+            for dd in range(1, min(w1, n - i)):
+                if band[k, i, dd] != 0.0 and label[g] != label[g + dd]:
+                    return True
+    return False

@@ -73,11 +73,11 @@ def natural_frequencies(K: np.ndarray, M: np.ndarray, n_modes: int, *, modes: bo
     if not 1 <= n_modes <= n:
         raise ValueError(f"n_modes: expected 1…{n} (the number of DOF), got {n_modes!r}")
     prefix = f"{where}: " if where else ""
-    sparse = (isinstance(K, BandedArrow) and isinstance(M, BandedArrow) and n > DENSE_LIMIT
-              and n_modes < n // 4)
-    if not sparse:
+    banded = isinstance(K, BandedArrow) and isinstance(M, BandedArrow)
+    sparse = banded and n > DENSE_LIMIT and n_modes < n // 4
+    if not banded:
         K, M = (A.to_dense() if isinstance(A, (ArrowMatrix, BandedArrow)) else A for A in (K, M))
-    k_diag = K.diagonal() if sparse else np.diag(K)
+    k_diag = K.diagonal() if banded else np.diag(K)
     if np.any(k_diag <= 0):
         raise SingularConfigurationError(f"{prefix}the stiffness matrix has a non-positive "
                                          "diagonal entry: a DOF is not held (singular "
@@ -119,23 +119,34 @@ def _blas_threads():
 class UncoupledBlocks:
     """The blocks of DOF that no entry of (K, M) couples (:func:`_uncoupled_blocks`), found
     once and then only checked: the matrices of the poses of one path share their pattern, and
-    checking that the entries between blocks are zero costs a tenth of finding the blocks."""
+    checking that no entry couples two blocks costs a tenth of finding the blocks (on banded
+    matrices, a compiled pass over their storage)."""
 
     def __init__(self):
         self.blocks: list[np.ndarray] | None = None
+        self._label: np.ndarray | None = None
         self._between: np.ndarray | None = None
 
-    def of(self, K: np.ndarray, M: np.ndarray) -> list[np.ndarray]:
-        """The blocks of dense (K, M): the kept ones if no entry couples them here."""
-        between = self._between
-        if (between is None or between.shape != K.shape
-                or np.count_nonzero(K[between]) or np.count_nonzero(M[between])):
+    def of(self, K, M) -> list[np.ndarray]:
+        """The blocks of (K, M), dense or both BandedArrow: the kept ones if no entry couples
+        them here."""
+        label = self._label
+        if (label is None or label.size != K.shape[0] or self._couples(K)
+                or self._couples(M)):
+            K, M = (A.to_dense() if isinstance(A, BandedArrow) else A for A in (K, M))
             self.blocks = _uncoupled_blocks(K, M)
-            label = np.empty(K.shape[0], dtype=int)
+            label = np.empty(K.shape[0], dtype=np.int64)
             for b, idx in enumerate(self.blocks):
                 label[idx] = b
-            self._between = label[:, None] != label[None, :]
+            self._label, self._between = label, None
         return self.blocks
+
+    def _couples(self, A) -> bool:
+        if isinstance(A, BandedArrow):
+            return A.couples(self._label)
+        if self._between is None or self._between.shape != A.shape:
+            self._between = self._label[:, None] != self._label[None, :]
+        return bool(np.count_nonzero(A[self._between]))
 
 
 def _largest_mu_dense(K, M, d, n_modes, blocks, vectors=True):
@@ -154,11 +165,11 @@ def _largest_mu_dense(K, M, d, n_modes, blocks, vectors=True):
 
 def _largest_mu_eigh(K, M, d, n_modes, blocks, vectors):
     if len(blocks) == 1:
-        return _largest_mu_block(K, M, d, n_modes, vectors)
+        return _largest_mu_block(*_scaled_block(K, M, d, blocks[0]), n_modes, vectors)
     mus, ys = [], []
     for idx in blocks:
-        sub = np.ix_(idx, idx)
-        mu, y = _largest_mu_block(K[sub], M[sub], d[idx], min(n_modes, idx.size), vectors)
+        mu, y = _largest_mu_block(*_scaled_block(K, M, d, idx), min(n_modes, idx.size),
+                                  vectors)
         mus.append(mu)
         if vectors:
             full = np.zeros((K.shape[0], mu.size))
@@ -167,6 +178,20 @@ def _largest_mu_eigh(K, M, d, n_modes, blocks, vectors):
     mu = np.concatenate(mus)
     order = np.argsort(-mu, kind="stable")[:n_modes]
     return mu[order], (np.concatenate(ys, axis=1)[:, order] if vectors else None)
+
+
+def _scaled_block(K, M, d, idx) -> tuple[np.ndarray, np.ndarray]:
+    """(K̃, M̃) on the DOF ``idx`` (ascending), dense and in Fortran order (LAPACK's, so it
+    takes them without a copy): from the band storage of BandedArrow matrices directly
+    (forming the whole dense matrices, then the blocks, took longer than the eigensolver),
+    else from the dense ones. The lower triangle, which LAPACK reads, is d_i A_ij d_j in that
+    order either way."""
+    if isinstance(K, BandedArrow):
+        # exactly symmetric: the transpose is the same matrix in Fortran order
+        return K.scaled_block(d, idx).T, M.scaled_block(d, idx).T
+    sub, di = np.ix_(idx, idx), d[idx]
+    return (np.asfortranarray(di[:, None] * K[sub] * di),
+            np.asfortranarray(di[:, None] * M[sub] * di))
 
 
 def _uncoupled_blocks(K, M) -> list[np.ndarray]:
@@ -183,9 +208,9 @@ def _uncoupled_blocks(K, M) -> list[np.ndarray]:
     return [np.flatnonzero(part == largest), np.flatnonzero(part != largest)]
 
 
-def _largest_mu_block(K, M, d, n_modes, vectors):
-    n = K.shape[0]
-    K_s, M_s = d[:, None] * K * d, d[:, None] * M * d
+def _largest_mu_block(K_s, M_s, n_modes, vectors):
+    """The largest μ of the scaled pencil of one block (overwritten), LAPACK ``sygvx``."""
+    n = K_s.shape[0]
     subset = [n - n_modes, n - 1]
     if not vectors:
         mu = scipy.linalg.eigh(M_s, K_s, subset_by_index=subset, eigvals_only=True,
