@@ -6,7 +6,17 @@
 against closed forms in ``test_newmark_sdof.py`` and against OpenSees in ``test_opensees.py``),
 and its one-pass energy balance against the vectorised
 :func:`elastokin.solve.newmark.energy_balance`, for whatever model options the case has.
+
+``tiny_local``: the tiny study (config/tiny.yaml) run once through the workflow, locally, for
+the whole test session: the workflow's own tests read it, and the SLURM test compares its
+cluster run with it (each ran it on its own before: a minute more).
 """
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,6 +25,35 @@ from elastokin.solve import case as solver
 from elastokin.solve.compiled import integrate_trajectory
 from elastokin.solve.energy_pass import energy_balance_trajectory
 from elastokin.solve.newmark import energy_balance, initial_acceleration, integrate
+
+ROOT = Path(__file__).parents[1]
+TINY = ROOT / "config" / "tiny.yaml"
+SNAKEMAKE = shutil.which("snakemake", path=f"{Path(sys.executable).parent}{os.pathsep}"
+                                          f"{os.environ.get('PATH', '')}")
+
+
+def run_snakemake(workdir, configfile, *args, check=True, timeout=600, env=None):
+    """``snakemake`` on the repository's workflow in ``workdir`` (-d) for the study file
+    ``configfile``, chosen the way that works on a cluster too: one --config key."""
+    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-d", str(workdir), "--config",
+           f"study={Path(configfile).resolve()}", *args]
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout,
+                          check=False, env=env)
+    if check and proc.returncode != 0:
+        pytest.fail(f"snakemake failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n"
+                    f"{proc.stderr[-4000:]}")
+    return proc
+
+
+@pytest.fixture(scope="session")
+def tiny_local(tmp_path_factory):
+    """(working directory, the completed process) of the tiny study run locally on 2 cores.
+    Read it, do not write in it: several test files share it."""
+    if SNAKEMAKE is None:
+        pytest.skip("snakemake is not installed")
+    workdir = tmp_path_factory.mktemp("tiny-local")
+    return workdir, run_snakemake(workdir, TINY, "--cores", "2")
+
 
 ENERGIES = ("kinetic", "strain", "external_work", "dissipated", "parametric_work", "residual")
 

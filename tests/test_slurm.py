@@ -1,7 +1,7 @@
 """End to end on a real SLURM cluster: a single-node cluster (munged, slurmctld, slurmd) started on
 this machine with its configuration, keys, state and logs in a scratch directory, the tiny study
 (config/tiny.yaml) run on it through profiles/slurm, and the same study run locally; the two
-runs must give the same cases, sweeps, validation datasets and tables.
+runs must give the same cases, chunk summaries, sweeps, validation datasets and tables.
 
 Needs root (the test cluster runs its daemons and jobs as root) and SLURM with munge
 (Debian: apt-get install slurm-wlm munge), and the executor plugin (the `test` extra); skipped
@@ -26,6 +26,7 @@ import xarray as xr
 import yaml
 
 from elastokin.io.netcdf import read_dataset
+from elastokin.io.summaries import read_summaries
 
 ROOT = Path(__file__).parents[1]
 TINY = ROOT / "config" / "tiny.yaml"
@@ -263,13 +264,12 @@ def slurm_args():
 
 
 @pytest.fixture(scope="module")
-def runs(cluster, tmp_path_factory):
+def runs(cluster, tiny_local, tmp_path_factory):
     on_cluster = tmp_path_factory.mktemp("tiny-slurm")
     start = time.monotonic()
     proc = snakemake(on_cluster, *slurm_args(), env=cluster.env, timeout=1800, cluster=cluster)
     print(f"the tiny study on SLURM: {time.monotonic() - start:.0f} s")
-    local = tmp_path_factory.mktemp("tiny-local")
-    snakemake(local, "--cores", "2")
+    local, _ = tiny_local           # the session's local run of the same study (conftest.py)
     return on_cluster, local, proc.stdout + proc.stderr
 
 
@@ -299,9 +299,17 @@ def test_cluster_and_local_runs_give_the_same_datasets_and_tables(runs):
     assert files == result_files(b)  # the figures and the report too
     compared = 0
     for rel in sorted(files):
-        if rel.parts[0] not in ("cases", "sweeps", "tables", "validation"):
+        if rel.parts[0] not in ("cases", "chunks", "sweeps", "tables", "validation"):
             continue  # figures and report: images and the time of the run, not compared
-        if rel.suffix == ".nc":
+        if rel.parts[0] == "chunks":             # a summary: its cases' datasets
+            x, y = read_summaries([a / rel]), read_summaries([b / rel])
+            assert list(x) == list(y), rel
+            for name in x:
+                for ds in (x[name], y[name]):
+                    ds.attrs.pop("created", None)
+                    ds.attrs.pop("history", None)
+                xr.testing.assert_identical(x[name], y[name])
+        elif rel.suffix == ".nc":
             x, y = read_dataset(a / rel), read_dataset(b / rel)
             for ds in (x, y):      # when each run made the file, not what it holds
                 ds.attrs.pop("created", None)
@@ -320,5 +328,5 @@ def test_cluster_and_local_runs_give_the_same_datasets_and_tables(runs):
             continue
         compared += 1
     kinds = {rel.parts[0] for rel in files if rel.suffix in (".nc", ".csv", ".json")}
-    assert kinds == {"cases", "sweeps", "tables", "validation", "sensitivity",
+    assert kinds == {"cases", "chunks", "sweeps", "tables", "validation", "sensitivity",
                      "workspace", "modes"} and compared >= 15

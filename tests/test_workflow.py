@@ -2,47 +2,29 @@
 (`snakemake -d`), then the same call again, which must find nothing to do; and a failing case,
 which stops only its dependants and leaves its own error in its log."""
 
-import os
 import re
-import shutil
-import subprocess
-import sys
 import zlib
-from pathlib import Path
 
 import pytest
 import xarray as xr
 import yaml
+from conftest import ROOT, SNAKEMAKE, TINY, run_snakemake
 
 from elastokin.io.netcdf import read_dataset, write_dataset
 from elastokin.present.validation_figures import VALIDATION_FIGURES
 from elastokin.study.spec import load_study
 from elastokin.validation.convergence import balance_summary
 
-ROOT = Path(__file__).parents[1]
-TINY = ROOT / "config" / "tiny.yaml"
-SNAKEMAKE = shutil.which("snakemake", path=f"{Path(sys.executable).parent}{os.pathsep}"
-                                          f"{os.environ.get('PATH', '')}")
-
 pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake is not installed")
 
 
 def snakemake(workdir, configfile, *targets, check=True):
-    # the study file chosen the way that works on a cluster too: one --config key
-    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-d", str(workdir), "--config",
-           f"study={Path(configfile).resolve()}", "--cores", "2", *targets]
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600,
-                          check=False)
-    if check and proc.returncode != 0:
-        pytest.fail(f"snakemake failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n"
-                    f"{proc.stderr[-4000:]}")
-    return proc
+    return run_snakemake(workdir, configfile, "--cores", "2", *targets, check=check)
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    workdir = tmp_path_factory.mktemp("tiny")
-    first = snakemake(workdir, TINY)
+def tiny(tiny_local):
+    workdir, first = tiny_local                     # the session's run (conftest.py)
     again = snakemake(workdir, TINY)
     return workdir, first, again, load_study(TINY)
 
