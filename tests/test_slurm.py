@@ -269,17 +269,26 @@ def runs(cluster, tiny_local, tmp_path_factory):
     start = time.monotonic()
     proc = snakemake(on_cluster, *slurm_args(), env=cluster.env, timeout=1800, cluster=cluster)
     print(f"the tiny study on SLURM: {time.monotonic() - start:.0f} s")
-    local, _ = tiny_local           # the session's local run of the same study (conftest.py)
-    return on_cluster, local, proc.stdout + proc.stderr
+    local, local_run = tiny_local   # the session's local run of the same study (conftest.py)
+    return on_cluster, local, local_run, proc.stdout + proc.stderr
 
 
 def test_every_job_ran_as_a_slurm_job(cluster, runs):
-    on_cluster, _, log = runs
-    rules = re.findall(r"^rule (\S+):$", log, flags=re.MULTILINE)
+    on_cluster, _, local, log = runs
+    # a job of its own is logged as "rule NAME:", a group's job as "Group job GROUP (...):"
+    # followed by its rules, indented
+    alone = re.findall(r"^rule (\S+):$", log, flags=re.MULTILINE)
+    grouped = re.findall(r"^\s+rule (\S+):$", log, flags=re.MULTILINE)
+    groups = re.findall(r"Group job (\S+) \(jobs in", log)
     local_rules = re.findall(r"^localrule (\S+):$", log, flags=re.MULTILINE)
     ids = re.findall(r"has been submitted with SLURM jobid (\d+)", log)
-    assert rules and len(ids) == len(rules) == len(set(ids))
+    assert alone and groups == ["aggregation"]
+    assert len(ids) == len(alone) + len(groups) == len(set(ids))
     assert local_rules == ["all"]  # only the target, which runs nothing
+    # the rules the local run ran, every one in a SLURM job
+    ran_locally = re.findall(r"^(?:local)?rule (\S+):$", local.stdout + local.stderr,
+                             flags=re.MULTILINE)
+    assert sorted(alone + grouped) == sorted(r for r in ran_locally if r != "all")
     for job_id in ids:
         info = cluster.run(_which("scontrol"), "show", "job", "-o", job_id).stdout
         assert "JobState=COMPLETED" in info, info
@@ -293,7 +302,7 @@ def result_files(results):
 
 
 def test_cluster_and_local_runs_give_the_same_datasets_and_tables(runs):
-    on_cluster, local, _ = runs
+    on_cluster, local, _, _ = runs
     a, b = on_cluster / "results", local / "results"
     files = result_files(a)
     assert files == result_files(b)  # the figures and the report too

@@ -19,6 +19,12 @@
 # tests/test_slurm.py runs its cluster with MinJobAge=86400). There `sacctmgr` finds no account
 # either (a warning only); give the account and the partition anyway, or --slurm-no-account.
 #
+# The rules that read results and draw the figures, tables and report (`group: aggregation` in
+# workflow/rules) go to SLURM as one job, which runs them two at a time: without a limit the
+# group's job would ask for the CPUs and memory of all its rules that could run side by side.
+# `--groups RULE=NAME` gives a rule a group of its own; a higher cpus_per_task below lets more
+# of them run at once (cpus_per_task is then a limit per submitted job, not for the workflow).
+#
 # The per-rule resources (runtime in minutes, mem_mb) come from the rules; these are the
 # defaults of the others. A --default-resources on the command line replaces this whole list,
 # so repeat runtime, mem_mb and cpus_per_task there:
@@ -31,6 +37,10 @@ rerun-incomplete: true
 show-failed-logs: true
 keep-going: true
 # slurm-status-command: squeue   # without an accounting database (see above)
+set-resource-scopes:
+  cpus_per_task: local
+resources:
+  cpus_per_task: 2         # CPUs of a group's job
 default-resources:
   slurm_account: ""        # your project account (sbatch --account); empty: guessed with sacct
   slurm_partition: ""      # e.g. short (sbatch --partition); empty: the cluster's default one

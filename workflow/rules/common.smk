@@ -178,3 +178,10 @@ def all_targets():
 CASES_PRIORITY = 30
 SWEEPS_PRIORITY = 20
 VALIDATION_PRIORITY = 10
+
+# On a cluster, the rules that read results (the sweeps, tables, Sobol indices, energy balances,
+# figures, the two small model studies and the report) go to the batch system as one job of this
+# group: the study's short jobs would each wait for the queue and start a Snakemake of their
+# own. Run locally, groups change nothing. profiles/slurm says how many CPUs the group's job
+# asks for.
+AGGREGATION = "aggregation"

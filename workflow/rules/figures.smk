@@ -27,6 +27,8 @@ for sweep_name in STUDY.sweeps:
             svg=figure_paths(names, "svg"),
         log:
             f"results/logs/figures/{sweep_name}.log",
+        group:
+            AGGREGATION
         threads: 1
         params:
             figures=[STUDY.figure(name).as_dict() for name in names],

@@ -14,6 +14,8 @@ rule modes_base:
         MODES_DATA,
     log:
         "results/logs/modes_base.log",
+    group:
+        AGGREGATION
     threads: 1
     params:
         settings=STUDY.base_settings,
@@ -36,6 +38,8 @@ rule figures_mode_shapes:
         svg="results/figures/mode_shapes.svg",
     log:
         "results/logs/figures/mode_shapes.log",
+    group:
+        AGGREGATION
     threads: 1
     params:
         captions={"mode_shapes": rst_text(MODE_SHAPES_CAPTION)},

@@ -50,6 +50,8 @@ if STUDY.optimisation is not None:
             svg="results/figures/optimisation.svg",
         log:
             "results/logs/figures/optimisation.log",
+        group:
+            AGGREGATION
         threads: 1
         params:
             captions={"optimisation": rst_text(OPTIMISATION_CAPTION)},

@@ -30,6 +30,8 @@ rule report:
         pdf="results/report/report.pdf",
     log:
         "results/logs/report.log",
+    group:
+        AGGREGATION
     threads: 1
     params:
         study=ek.study_meta(STUDY),

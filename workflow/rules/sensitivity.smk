@@ -14,6 +14,8 @@ if STUDY.sensitivity is not None:
             ranking="results/tables/sobol_ranking.csv",
         log:
             "results/logs/sensitivity.log",
+        group:
+            AGGREGATION
         threads: 1
         params:
             spec=spec_as_dict(STUDY.sensitivity),
@@ -35,6 +37,8 @@ if STUDY.sensitivity is not None:
             svg="results/figures/sensitivity.svg",
         log:
             "results/logs/figures/sensitivity.log",
+        group:
+            AGGREGATION
         threads: 1
         params:
             captions={"sensitivity": rst_text(SENSITIVITY_CAPTION)},

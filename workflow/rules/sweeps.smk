@@ -34,6 +34,8 @@ for group_name, group_sweeps in STUDY.sweep_groups.items():
         log:
             f"results/logs/sweeps/{group_name}.log",
         priority: SWEEPS_PRIORITY
+        group:
+            AGGREGATION
         threads: 1
         params:
             sweeps=[STUDY.sweep(sweep).as_dict() for sweep in group_sweeps],
@@ -52,6 +54,8 @@ rule indicator_table:
     log:
         "results/logs/indicators.log",
     priority: SWEEPS_PRIORITY
+    group:
+        AGGREGATION
     threads: 1
     params:
         source=SOURCE["study"],
@@ -70,6 +74,8 @@ rule claims:
     log:
         "results/logs/claims.log",
     priority: SWEEPS_PRIORITY
+    group:
+        AGGREGATION
     threads: 1
     params:
         sweep_parameters=STUDY.sweep_parameters(),

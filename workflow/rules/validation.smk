@@ -78,6 +78,8 @@ rule validation_balances:
     log:
         "results/logs/validation/balances.log",
     priority: VALIDATION_PRIORITY
+    group:
+        AGGREGATION
     threads: 1
     params:
         cases=list(STUDY.cases),
@@ -116,6 +118,8 @@ for job_name, names in VALIDATION_FIGURE_JOBS.items():
         log:
             f"results/logs/validation/figures/{job_name}.log",
         priority: VALIDATION_PRIORITY
+        group:
+            AGGREGATION
         threads: 1
         params:
             figures=names,

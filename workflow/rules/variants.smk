@@ -7,6 +7,8 @@ rule model_variants:
         "results/tables/model_variants.csv",
     log:
         "results/logs/model_variants.log",
+    group:
+        AGGREGATION
     threads: 1
     params:
         settings=STUDY.base_settings,

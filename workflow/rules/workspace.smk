@@ -31,6 +31,8 @@ if STUDY.workspace is not None:
             svg="results/figures/workspace_map.svg",
         log:
             "results/logs/figures/workspace_map.log",
+        group:
+            AGGREGATION
         threads: 1
         params:
             captions={"workspace_map": rst_text(WORKSPACE_CAPTION)},
