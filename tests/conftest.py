@@ -10,8 +10,14 @@ and its one-pass energy balance against the vectorised
 ``tiny_local``: the tiny study (config/tiny.yaml) run once through the workflow, locally, for
 the whole test session: the workflow's own tests read it, and the SLURM test compares its
 cluster run with it (each ran it on its own before: a minute more).
+
+``slurm_study``: the same study on a SLURM test cluster of this machine
+(``slurm_cluster.py``), started as the session starts when test_slurm.py is among its tests,
+so that it runs while the other tests do (it takes minutes, mostly waiting for the executor's
+status checks).
 """
 
+import contextlib
 import os
 import shutil
 import subprocess
@@ -53,6 +59,36 @@ def tiny_local(tmp_path_factory):
         pytest.skip("snakemake is not installed")
     workdir = tmp_path_factory.mktemp("tiny-local")
     return workdir, run_snakemake(workdir, TINY, "--cores", "2")
+
+
+
+@pytest.fixture(scope="session")
+def slurm_study(tmp_path_factory):
+    """The tiny study running on the SLURM test cluster (a ``slurm_cluster.StudyRun``), or the
+    exception that stopped the cluster from starting (test_slurm.py fails on it; the other tests
+    go on)."""
+    import slurm_cluster
+
+    if slurm_cluster.SKIP is not None:
+        pytest.skip(slurm_cluster.SKIP)
+    with contextlib.ExitStack() as stack:
+        try:
+            cluster = stack.enter_context(slurm_cluster.running_cluster())
+            run = slurm_cluster.StudyRun(cluster, tmp_path_factory.mktemp("tiny-slurm"))
+            stack.callback(run.stop)
+        except (slurm_cluster.ClusterError, OSError, subprocess.SubprocessError) as exc:
+            run = exc
+        yield run
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _slurm_study_first(request):
+    """Start ``slurm_study`` before the session's first test, if test_slurm.py will ask for it."""
+    import slurm_cluster
+
+    if slurm_cluster.SKIP is None and any(item.path.name == "test_slurm.py"
+                                          for item in request.session.items):
+        request.getfixturevalue("slurm_study")
 
 
 ENERGIES = ("kinetic", "strain", "external_work", "dissipated", "parametric_work", "residual")
