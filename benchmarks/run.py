@@ -352,6 +352,8 @@ def main(argv=None) -> int:
     parser.add_argument("--scale-only", action="store_true",
                         help="only the process, chunk and scaling figures")
     args = parser.parse_args(argv)
+    # made first: the figures go next to the table, and a missing folder must not cost a run
+    Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     if args.scale_only:
         out = {"machine": machine(), **process_rate()}
         out["chunk_fixed_cost_s"] = chunk_fixed_cost()
@@ -359,7 +361,6 @@ def main(argv=None) -> int:
         out["scale"] = scaling_studies()
         scaling_figure(out["scale"], Path(args.json).with_name("scaling.png"))
         _print_scale(out)
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(out, indent=2))
         print(f"-> {args.json}, {Path(args.json).with_name('scaling.png')}")
         return 0
