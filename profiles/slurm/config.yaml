@@ -24,6 +24,9 @@
 # group's job would ask for the CPUs and memory of all its rules that could run side by side.
 # `--groups RULE=NAME` gives a rule a group of its own; a higher cpus_per_task below lets more
 # of them run at once (cpus_per_task is then a limit per submitted job, not for the workflow).
+# The group's job asks for the sum of its rules' runtimes in series (the tiny study's: 1 h 40 min
+# at the default 10 min a rule, for 2 min of work); where the queue favours short jobs, give its
+# rules less, e.g. --set-resources report:runtime=3 claims:runtime=3.
 #
 # The per-rule resources (runtime in minutes, mem_mb) come from the rules; these are the
 # defaults of the others. A --default-resources on the command line replaces this whole list,
