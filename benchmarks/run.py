@@ -431,7 +431,6 @@ def main(argv=None) -> int:
         print(f"{name:<{width}}  {value:>12.4g}  {target}")
     if "scale" in out:
         _print_scale(out)
-    Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     Path(args.json).write_text(json.dumps(out, indent=2))
     print(f"-> {args.json}")
     return 0

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import slurm_cluster
 
 from elastokin.solve import case as solver
 from elastokin.solve.compiled import integrate_trajectory
@@ -38,13 +39,17 @@ SNAKEMAKE = shutil.which("snakemake", path=f"{Path(sys.executable).parent}{os.pa
                                           f"{os.environ.get('PATH', '')}")
 
 
-def run_snakemake(workdir, configfile, *args, check=True, timeout=600, env=None):
+def snakemake_command(workdir, configfile, *args):
     """``snakemake`` on the repository's workflow in ``workdir`` (-d) for the study file
     ``configfile``, chosen the way that works on a cluster too: one --config key."""
-    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-d", str(workdir), "--config",
-           f"study={Path(configfile).resolve()}", *args]
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout,
-                          check=False, env=env)
+    return [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-d", str(workdir), "--config",
+            f"study={Path(configfile).resolve()}", *args]
+
+
+def run_snakemake(workdir, configfile, *args, check=True, timeout=600, env=None):
+    """Run :func:`snakemake_command`; fail the test if it fails (``check``)."""
+    proc = subprocess.run(snakemake_command(workdir, configfile, *args), cwd=ROOT,
+                          capture_output=True, text=True, timeout=timeout, check=False, env=env)
     if check and proc.returncode != 0:
         pytest.fail(f"snakemake failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n"
                     f"{proc.stderr[-4000:]}")
@@ -61,20 +66,23 @@ def tiny_local(tmp_path_factory):
     return workdir, run_snakemake(workdir, TINY, "--cores", "2")
 
 
+# why the SLURM test cannot run here, or None
+SLURM_SKIP = "snakemake is not installed" if SNAKEMAKE is None else slurm_cluster.SKIP
+
 
 @pytest.fixture(scope="session")
 def slurm_study(tmp_path_factory):
     """The tiny study running on the SLURM test cluster (a ``slurm_cluster.StudyRun``), or the
     exception that stopped the cluster from starting (test_slurm.py fails on it; the other tests
     go on)."""
-    import slurm_cluster
-
-    if slurm_cluster.SKIP is not None:
-        pytest.skip(slurm_cluster.SKIP)
+    if SLURM_SKIP is not None:
+        pytest.skip(SLURM_SKIP)
     with contextlib.ExitStack() as stack:
         try:
             cluster = stack.enter_context(slurm_cluster.running_cluster())
-            run = slurm_cluster.StudyRun(cluster, tmp_path_factory.mktemp("tiny-slurm"))
+            workdir = tmp_path_factory.mktemp("tiny-slurm")
+            run = slurm_cluster.StudyRun(cluster, workdir, snakemake_command(
+                workdir, TINY, *slurm_cluster.slurm_args()))
             stack.callback(run.stop)
         except (slurm_cluster.ClusterError, OSError, subprocess.SubprocessError) as exc:
             run = exc
@@ -84,10 +92,8 @@ def slurm_study(tmp_path_factory):
 @pytest.fixture(scope="session", autouse=True)
 def _slurm_study_first(request):
     """Start ``slurm_study`` before the session's first test, if test_slurm.py will ask for it."""
-    import slurm_cluster
-
-    if slurm_cluster.SKIP is None and any(item.path.name == "test_slurm.py"
-                                          for item in request.session.items):
+    if SLURM_SKIP is None and any(item.path.name == "test_slurm.py"
+                                  for item in request.session.items):
         request.getfixturevalue("slurm_study")
 
 

@@ -25,10 +25,8 @@ from pathlib import Path
 import yaml
 
 ROOT = Path(__file__).parents[1]
-TINY = ROOT / "config" / "tiny.yaml"
 PROFILE = ROOT / "profiles" / "slurm"
 BIN = Path(sys.executable).parent
-SNAKEMAKE = shutil.which("snakemake", path=f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}")
 # the daemons are in sbin, which a non-login root shell need not have on its PATH
 SEARCH = os.pathsep.join([os.environ.get("PATH", ""), "/usr/sbin", "/usr/local/sbin", "/sbin"])
 DAEMONS = ("munged", "slurmctld", "slurmd")
@@ -43,8 +41,6 @@ def which(name):
 
 
 def _skip_reason():
-    if SNAKEMAKE is None:
-        return "snakemake is not installed"
     if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
         return "snakemake-executor-plugin-slurm is not installed (pip install -e '.[test]')"
     if os.geteuid() != 0:
@@ -134,10 +130,10 @@ PartitionName={PARTITION} Nodes={node} Default=YES MaxTime=INFINITE State=UP
 """
 
 
-def _start(cmd, log):
+def _start(cmd, log, **popen):
     with open(log, "ab") as out:
         return subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL)
+                                stdin=subprocess.DEVNULL, **popen)
 
 
 def _stop(proc):
@@ -222,8 +218,8 @@ def running_cluster():
             if dead:
                 raise ClusterError(f"{', '.join(dead)} exited at start:\n{cl.logs()}")
             if time.monotonic() > deadline:
-                raise ClusterError(f"the SLURM node is not idle after {START_TIMEOUT} s (state "
-                            f"{state!r}):\n{cl.logs()}")
+                raise ClusterError(f"the SLURM node is not idle after {START_TIMEOUT} s "
+                                   f"(state {state!r}):\n{cl.logs()}")
             time.sleep(0.5)
             proc = cl.run(which("sinfo"), "-h", "-n", node, "-o", "%T", check=False)
             state = proc.stdout.strip()
@@ -251,19 +247,14 @@ def slurm_args():
 
 
 class StudyRun:
-    """The tiny study run on ``cluster`` in ``workdir`` by ``snakemake`` in the background;
-    :meth:`wait` for its log."""
+    """``cmd``, a Snakemake run with :func:`slurm_args` on ``cluster`` in ``workdir``, started
+    in the background; :meth:`wait` for its log."""
 
-    def __init__(self, cluster: Cluster, workdir: Path):
+    def __init__(self, cluster: Cluster, workdir: Path, cmd: list[str]):
         self.cluster, self.workdir = cluster, workdir
-        # the study file chosen the way that works on a cluster: one --config key
-        cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-d", str(workdir), "--config",
-               f"study={TINY.resolve()}", *slurm_args()]
         self._log = workdir.parent / f"{workdir.name}.snakemake.log"
         self._start = time.monotonic()
-        with open(self._log, "wb") as out:
-            self._proc = subprocess.Popen(cmd, cwd=ROOT, env=cluster.env, stdout=out,
-                                          stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        self._proc = _start(cmd, self._log, cwd=ROOT, env=cluster.env)
         self.seconds = None
 
     def wait(self, timeout: float = 1800) -> str:

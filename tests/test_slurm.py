@@ -37,7 +37,7 @@ def runs(slurm_study, tiny_local):
 
 
 def test_every_job_ran_as_a_slurm_job(runs):
-    cluster, on_cluster, _, local, log = runs
+    cluster, on_cluster, _, local_run, log = runs
     # a job of its own is logged as "rule NAME:", a group's job as "Group job GROUP (...):"
     # followed by its rules, indented
     alone = re.findall(r"^rule (\S+):$", log, flags=re.MULTILINE)
@@ -49,7 +49,7 @@ def test_every_job_ran_as_a_slurm_job(runs):
     assert len(ids) == len(alone) + len(groups) == len(set(ids))
     assert local_rules == ["all"]  # only the target, which runs nothing
     # the rules the local run ran, every one in a SLURM job
-    ran_locally = re.findall(r"^(?:local)?rule (\S+):$", local.stdout + local.stderr,
+    ran_locally = re.findall(r"^(?:local)?rule (\S+):$", local_run.stdout + local_run.stderr,
                              flags=re.MULTILINE)
     assert sorted(alone + grouped) == sorted(r for r in ran_locally if r != "all")
     for job_id in ids:
