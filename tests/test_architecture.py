@@ -26,7 +26,7 @@ MAX_LINES = 500
 # The layers, bottom up: a module may import its own layer and those below, never above.
 LAYERS = {
     "elastokin": 0, "elastokin._version": 0, "elastokin.errors": 0, "elastokin.quantities": 0,
-    "elastokin.imports": 0,
+    "elastokin.imports": 0, "elastokin.jit": 0,
     "elastokin.io": 1, "elastokin.provenance": 1,
     "elastokin.model": 2,
     "elastokin.fe": 3,

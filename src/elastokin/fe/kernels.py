@@ -4,8 +4,8 @@ which know the KED system's layout, are in :mod:`elastokin.fe.link_kernels`).
 
 These are the loops that numpy cannot batch (a banded factorization is a recurrence along the
 band). They are compiled by numba (``@njit(cache=True)``: the machine code is cached on disk
-beside this file, so only the very first run of an installation compiles); numba is imported
-here only, and this module only where a kernel is called, so ``import elastokin`` stays cheap.
+beside this file, so only the very first run of an installation compiles; :mod:`elastokin.jit`),
+and this module is imported only where a kernel is called, so ``import elastokin`` stays cheap.
 Without numba the same functions run as plain Python (correct, but slow).
 
 Band storage
@@ -42,14 +42,7 @@ from __future__ import annotations
 
 import numpy as np
 
-try:
-    from numba import njit
-except ImportError:                       # pragma: no cover - numba is a declared dependency
-    def njit(*args, **kwargs):
-        """No numba: run the kernels as plain Python."""
-        if args and callable(args[0]):
-            return args[0]
-        return lambda fn: fn
+from ..jit import njit
 
 __all__ = [
     "arrow_factor",
