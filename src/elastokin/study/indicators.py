@@ -13,7 +13,6 @@ import json
 import numpy as np
 import pandas as pd
 import xarray as xr
-from scipy.signal import butter, sosfiltfilt
 
 from ..io.netcdf import global_attributes
 from ..quantities import ERROR_QUANTITIES
@@ -176,6 +175,10 @@ def dynamic_share(ds, trim: float = 0.05):
         The shares of the velocity and of the acceleration error, over the sweep's dimensions;
         None when the time step cannot resolve the cut-off frequency.
     """
+    # imported here: scipy.signal takes seconds to import, and only the cases and the sweeps
+    # need it, not every job that reads an indicator
+    from scipy.signal import butter, sosfiltfilt
+
     t = ds["time"].values
     n = len(t)
     dt = float(t[1] - t[0]) if n > 1 else 0.0

@@ -9,7 +9,6 @@ the table, so the text follows the study; the prose is specific to the paper's c
 from __future__ import annotations
 
 import numpy as np
-from scipy.stats import spearmanr
 
 from ..model.materials import builtin_materials
 from ..quantities import ERROR_QUANTITIES, format_quantity
@@ -187,6 +186,8 @@ def reason_materials_frequency(table, sp, checks):
             "at fixed geometry, sets m.")
     moduli = r[ldim].map(_youngs)
     if "platform_mass_kg" in r.columns and moduli.notna().all():
+        from scipy.stats import spearmanr  # here: scipy.stats takes a second to import
+
         proxy = np.sqrt(moduli.astype(float) / r["platform_mass_kg"].astype(float))
         rho = spearmanr(proxy, r["value"])[0]
         text += (f" Over the nine combinations f1 ranks with √(E_link / m_platform) (Spearman "
