@@ -8,6 +8,8 @@ Run from the repository root::
     python benchmarks/run.py --json bench.json    # where the table goes as JSON
     python benchmarks/run.py --scale              # also the scaling studies: 10, 100, 1000
                                                   # cases from clean, `snakemake -n` up to 10,000
+    python benchmarks/run.py --scale-only --scale-sizes 10,100 --scale-repeat 3
+                                                  # only those, the median of 3 clean runs each
 
 Every figure is the median of several repetitions, on one core (BLAS threads pinned to 1).
 """
@@ -289,10 +291,11 @@ def _snakemake(workdir: Path, study: Path, *extra: str) -> tuple[float, int]:
     return float(wall), int(rss)
 
 
-def scaling_studies(sizes=(10, 100, 1000), dry_sizes=(10, 100, 1000, 10000)) -> dict:
-    """Studies of 10, 100 and 1,000 cases (a product sweep; the 1,000 store indicators only)
-    from a clean results/: wall time, time per case, largest process memory; and the time of
-    `snakemake -n` up to 10,000 cases."""
+def scaling_studies(sizes=(10, 100, 1000), dry_sizes=(10, 100, 1000, 10000),
+                    repeat: int = 1) -> dict:
+    """Studies of 10, 100 and 1,000 cases (a product sweep; the 1,000 store indicators only),
+    each ``repeat`` times from a clean results/: median wall time, time per case, largest
+    process memory; and the time of `snakemake -n` up to 10,000 cases."""
     import yaml
 
     out = {"runs": [], "dry_runs": []}
@@ -308,10 +311,16 @@ def scaling_studies(sizes=(10, 100, 1000), dry_sizes=(10, 100, 1000, 10000)) -> 
             study = Path(tmp) / f"study{n}.yaml"
             study.write_text(yaml.safe_dump(scaling_config(n, store)))
             n_cases = len(elastokin.study.spec.load_study(study).cases)
-            wall, rss = _snakemake(Path(tmp) / f"run{n}", study, "--cores", "2")
+            walls, peak = [], 0
+            for _ in range(repeat):
+                wall, rss = _snakemake(Path(tmp) / f"run{n}", study, "--cores", "2")
+                walls.append(wall)
+                peak = max(peak, rss)
+                shutil.rmtree(Path(tmp) / f"run{n}", ignore_errors=True)
+            wall = float(np.median(walls))
             out["runs"].append({"cases": n_cases, "store": store, "wall_s": wall,
-                                "s_per_case": wall / n_cases, "max_rss_mb": rss / 1024})
-            shutil.rmtree(Path(tmp) / f"run{n}", ignore_errors=True)
+                                "runs_s": walls, "s_per_case": wall / n_cases,
+                                "max_rss_mb": peak / 1024})
     return out
 
 
@@ -351,14 +360,27 @@ def main(argv=None) -> int:
                         help="also the scaling studies (10, 100, 1,000 cases; ~10 min)")
     parser.add_argument("--scale-only", action="store_true",
                         help="only the process, chunk and scaling figures")
+    parser.add_argument("--scale-sizes", default="10,100,1000", metavar="N,N,...",
+                        help="cases of the scaling studies (default 10,100,1000)")
+    parser.add_argument("--scale-repeat", type=int, default=1, metavar="N",
+                        help="clean runs of each scaling study (the median is reported; "
+                             "default 1: the 1,000 cases take 5-12 min a run)")
     args = parser.parse_args(argv)
+    try:
+        sizes = tuple(int(n) for n in args.scale_sizes.split(","))
+    except ValueError:
+        parser.error(f"--scale-sizes: expected numbers of cases like 10,100,1000, got "
+                     f"{args.scale_sizes!r}")
+    if args.scale_repeat < 1:
+        parser.error(f"--scale-repeat: expected at least 1 run, got {args.scale_repeat}")
+    scale = {"sizes": sizes, "repeat": args.scale_repeat}
     # made first: the figures go next to the table, and a missing folder must not cost a run
     Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     if args.scale_only:
         out = {"machine": machine(), **process_rate()}
         out["chunk_fixed_cost_s"] = chunk_fixed_cost()
         out["workspace_map"] = workspace_map_time()
-        out["scale"] = scaling_studies()
+        out["scale"] = scaling_studies(**scale)
         scaling_figure(out["scale"], Path(args.json).with_name("scaling.png"))
         _print_scale(out)
         Path(args.json).write_text(json.dumps(out, indent=2))
@@ -386,7 +408,7 @@ def main(argv=None) -> int:
     out["chunk_fixed_cost_s"] = chunk_fixed_cost()
     if args.scale:
         out["workspace_map"] = workspace_map_time()
-        out["scale"] = scaling_studies()
+        out["scale"] = scaling_studies(**scale)
         scaling_figure(out["scale"], Path(args.json).with_name("scaling.png"))
     if args.study:
         out["tiny_study"] = study_time("config/tiny.yaml", args.study_repeat)
@@ -447,8 +469,10 @@ def _print_scale(out: dict) -> None:
               f"{out['process_marginal_steps_per_s']:.0f} steps/s; fixed cost of a case in a "
               f"chunk {out['chunk_fixed_cost_s']:.3f} s")
     for r in out["scale"]["runs"]:
-        print(f"{r['cases']:6d} cases ({r['store']}): {r['wall_s']:7.1f} s, "
-              f"{r['s_per_case']:.3f} s a case, largest process {r['max_rss_mb']:.0f} MB")
+        runs = ", ".join(f"{t:.1f}" for t in r["runs_s"])
+        print(f"{r['cases']:6d} cases ({r['store']}): {r['wall_s']:7.1f} s (median of "
+              f"{len(r['runs_s'])}: {runs}), {r['s_per_case']:.3f} s a case, largest process "
+              f"{r['max_rss_mb']:.0f} MB")
     for r in out["scale"]["dry_runs"]:
         print(f"{r['cases']:6d} cases: snakemake -n {r['snakemake_n_s']:.1f} s")
 
