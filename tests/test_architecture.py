@@ -182,7 +182,7 @@ def package_copy(tmp_path):
 
 
 def _digests(root):
-    return {part: provenance.source_digest(part, root) for part in provenance.STAGES}
+    return provenance.source_digests(root=root)
 
 
 @pytest.mark.parametrize("edited, changed", [
@@ -209,6 +209,8 @@ def test_the_digests_of_the_stages_differ_and_are_stable():
     digests = _digests(PACKAGE)
     assert len(set(digests.values())) == len(digests)
     assert digests == _digests(PACKAGE)
+    # all stages from one import graph, or one stage alone: the same digest
+    assert provenance.source_digest("plotting", PACKAGE) == digests["plotting"]
 
 
 # ---- every reference points to something that ships ----------------------------------------

@@ -61,7 +61,8 @@ def _link(source: Path, target: Path) -> None:
 
 def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] | None = None,
               cache: str | Path | None = None, log=None,
-              summary: str | Path | None = None) -> list[Path]:
+              summary: str | Path | None = None, solver_digest: str | None = None
+              ) -> list[Path]:
     """Simulate the cases of one chunk in this process, one after the other: case ``i`` from
     its settings (plain data) into ``outputs[i]``, its full dataset or, where
     ``indicators_only[i]``, its indicators only (:func:`~elastokin.study.indicators.case_indicators`).
@@ -79,6 +80,10 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
     written there, stacked in one file (:func:`~elastokin.io.summaries.write_summary`): the
     steps that need every case of a large study read one file a chunk, not one a case. It is
     written once every case is done.
+
+    ``solver_digest`` is the solver's :func:`~elastokin.provenance.source_digest` for the
+    cache keys, when the caller has it (the workflow does: computing it reads the package's
+    import graph, about a second); else it is computed here.
     """
     import time
 
@@ -93,7 +98,8 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
         raise ValueError(f"run_chunk: expected one output per case ({len(settings)}), got "
                          f"{len(outputs)}")
     indicators_only = indicators_only or [False] * len(settings)
-    solver = source_digest("solver") if cache is not None else ""
+    solver = ("" if cache is None else
+              solver_digest if solver_digest is not None else source_digest("solver"))
     written, failed, said = [], [], set()
     reduced = {}                      # each case's indicators (by name), for the summary
     for case_settings, output, reduce in zip(settings, outputs, indicators_only):

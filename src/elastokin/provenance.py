@@ -42,9 +42,8 @@ def _package_dir(path: Path, root: Path) -> Path:
     return root
 
 
-def _stage_files(part: str, root: Path) -> list[Path]:
-    graph = imports.import_graph(root)
-    known = imports.modules(root)
+def _stage_files(part: str, root: Path, graph: dict[str, set[str]],
+                 known: dict[str, Path]) -> list[Path]:
     start = set()
     for entry in STAGES[part]:
         target = root / entry
@@ -58,14 +57,37 @@ def _stage_files(part: str, root: Path) -> list[Path]:
     return sorted(files)
 
 
+def _checked(parts) -> tuple[str, ...]:
+    parts = tuple(parts)
+    for part in parts:
+        if part not in STAGES:
+            raise ValueError(f"part: expected one of {', '.join(STAGES)}, got {part!r}")
+    return parts
+
+
 def source_files(part: str = "solver", root: Path = imports.ROOT) -> list[Path]:
     """The package's source files that stage ``part`` depends on: the modules of its folders,
     every module of the package they import (transitively) and the data of those folders.
 
     ``root`` is the package's source folder (another copy of it, in the tests)."""
-    if part not in STAGES:
-        raise ValueError(f"part: expected one of {', '.join(STAGES)}, got {part!r}")
-    return _stage_files(part, Path(root))
+    (part,) = _checked([part])
+    root = Path(root)
+    return _stage_files(part, root, imports.import_graph(root), imports.modules(root))
+
+
+def source_digests(parts=tuple(STAGES), root: Path = imports.ROOT) -> dict[str, str]:
+    """:func:`source_digest` of each stage of ``parts`` (default: all), from one reading of
+    the package's import graph (reading it takes about a second, and the workflow asks for
+    every stage each time it starts)."""
+    parts, root = _checked(parts), Path(root)
+    graph, known = imports.import_graph(root), imports.modules(root)
+    out = {}
+    for part in parts:
+        h = hashlib.sha256()
+        for path in _stage_files(part, root, graph, known):
+            h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+        out[part] = h.hexdigest()
+    return out
 
 
 def source_digest(part: str = "solver", root: Path = imports.ROOT) -> str:
@@ -76,10 +98,7 @@ def source_digest(part: str = "solver", root: Path = imports.ROOT) -> str:
     ``validation``: the cross-checks. Workflow rules take it as a parameter, so that a change to
     the code reruns the results it made, and only those.
     """
-    h = hashlib.sha256()
-    for path in source_files(part, root):
-        h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
-    return h.hexdigest()
+    return source_digests([part], root)[part]
 
 
 def versions() -> dict[str, str]:

@@ -58,7 +58,7 @@ try:
 except ElastokinError as exc:
     sys.exit(f"elastokin: error: {exc}")
 # the source digest of each stage: a change to the code of a stage reruns what it made
-SOURCE = {part: provenance.source_digest(part) for part in provenance.STAGES}
+SOURCE = provenance.source_digests()
 
 
 wildcard_constraints:

@@ -9,4 +9,5 @@ smk = snakemake  # noqa: F821 (injected by Snakemake)
 
 with logged(smk.log[0]):
     run_chunk(smk.params.settings, list(smk.output.cases), smk.params.indicators_only,
-              cache=smk.params.cache, summary=smk.output.summary)
+              cache=smk.params.cache, summary=smk.output.summary,
+              solver_digest=smk.params.source)

@@ -22,11 +22,14 @@ def auto_chunk_size(n_cases: int) -> int:
     """The chunk size of ``chunk_size: auto`` for a study of ``n_cases`` cases:
     max(16, ⌈2 √n⌉).
 
-    A chunk pays about 2 s to start (a new process: imports and compiled kernels 1.2 s, then
-    the job's own start), the work of four or five reference cases; a changed value reruns
-    its whole chunk. Chunks of 2 √n cases keep both costs small as a study grows: 100 cases
-    run in 5 chunks, 1,000 in 16 of at most 64, 10,000 in 50 of 200 (enough chunks for a
-    cluster of as many cores), and a changed value reruns 2 √n cases of n.
+    A chunk pays a fixed cost F to start (a new process: imports, the compiled kernels' first
+    call, the job's own start), measured at four to nine times a reference case's time t on
+    two cores; and a study ends with its last chunks, so large chunks leave cores idle at
+    the end. For n cases in chunks of s on c cores the wall time is about (n t + n F / s) / c
+    + s t, least at s = √(n F / (c t)): about 2 √n on two cores. 100 cases run in 5 chunks,
+    1,000 in 16 of at most 64, 10,000 in 50 of 200 (enough chunks for a cluster of as many
+    cores). A changed value reruns its chunk, which takes its other cases from the case cache
+    (:func:`elastokin.pipeline.run_chunk`): one case is computed again, not the chunk.
     """
     return max(16, math.ceil(2.0 * math.sqrt(n_cases)))
 

@@ -22,7 +22,7 @@ from ...io.atomic import atomic_write
 from ...io.netcdf import read_dataset
 from ...io.tables import read_table
 from ...model.settings import load_yaml
-from ...provenance import source_digest, versions
+from ...provenance import source_digests, versions
 from ...quantities import format_quantity
 from .modes import modes_context
 from .tables import (
@@ -254,8 +254,8 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
         "created": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "versions": versions(),
         "digest": meta["digest"],
-        "source_digests": {part: source_digest(part)[:16] for part in ("solver", "study",
-                                                                       "plotting", "report")},
+        "source_digests": {part: digest[:16] for part, digest in source_digests(
+            ("solver", "study", "plotting", "report")).items()},
         "base_case_file": Path(meta["base_case_file"]).name,
         "overrides": meta.get("overrides") or {},
         "n_cases": meta["n_cases"],
