@@ -6,6 +6,7 @@ another exception (hypothesis generates the inputs; the reference case is the st
 from __future__ import annotations
 
 import copy
+import math
 from pathlib import Path
 
 import pytest
@@ -150,3 +151,44 @@ def test_a_value_valid_at_its_key_keeps_the_case_valid(key, value):
     assert not fast or whole, (key, value)
     if whole and key_schema(case_schema(), key) is not None:
         assert fast, (key, value)
+
+
+@given(document=values)
+@settings(max_examples=200, deadline=None)
+def test_plain_copy_equals_deepcopy_and_shares_nothing_mutable(document):
+    # the truth is copy.deepcopy: the same tree, and no list or mapping shared with the original
+    from elastokin.model.settings import plain_copy
+
+    copied = plain_copy(document)
+    assert _same(copied, copy.deepcopy(document))
+    assert not _mutable_ids(copied) & _mutable_ids(document)
+
+
+def test_an_override_value_is_a_fresh_object_each_time():
+    # override texts are parsed once and cached: a caller that changes the value it got must
+    # not change what the next caller gets
+    from elastokin.model.settings import parse_override
+
+    _, first = parse_override("mechanism.limbs.0.base_point=[0.1, 0.2, 0.3]")
+    first[0] = 99.0
+    _, second = parse_override("mechanism.limbs.0.base_point=[0.1, 0.2, 0.3]")
+    assert second == [0.1, 0.2, 0.3]
+
+
+def _same(a, b) -> bool:
+    """Equal trees, NaN equal to NaN, of the same types."""
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    return a == b or (isinstance(a, float) and math.isnan(a) and math.isnan(b))
+
+
+def _mutable_ids(node) -> set[int]:
+    if isinstance(node, dict):
+        return {id(node)}.union(*(_mutable_ids(v) for v in node.values()))
+    if isinstance(node, list):
+        return {id(node)}.union(*(_mutable_ids(v) for v in node))
+    return set()

@@ -9,7 +9,6 @@ and what was expected.
 
 from __future__ import annotations
 
-import copy
 import math
 import warnings
 from dataclasses import dataclass
@@ -26,7 +25,7 @@ from .joints import RIGID_JOINTS, JointStiffness
 from .materials import Material, Section, builtin_materials
 from .mechanism import Limb, Mechanism, Platform
 from .schema import validate_against
-from .settings import apply_overrides, read_settings
+from .settings import apply_overrides, plain_copy, read_settings
 
 ElementKind = Literal["hermite5", "hermite3"]
 InitialState = Literal["static", "rest"]
@@ -298,7 +297,7 @@ def build_case(settings: dict, *, schema_checked: bool = False) -> Case:
     beyond the schema run."""
     if not schema_checked:
         validate_settings(settings)
-    settings = copy.deepcopy(settings)
+    settings = plain_copy(settings)
     mech = settings["mechanism"]
 
     limbs = []

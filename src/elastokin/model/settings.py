@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import re
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -84,13 +85,32 @@ def load_yaml(text: str):
     return yaml.load(text, Loader=_Loader)
 
 
+def plain_copy(data):
+    """A copy of settings data (mappings, lists and scalars, as YAML reads them): the same as
+    ``copy.deepcopy`` for such trees, about ten times faster (a study copies its base settings
+    three times a case; 10,000 cases spent 15 s in deepcopy). Anything else is deep-copied."""
+    if isinstance(data, dict):
+        return {key: plain_copy(value) for key, value in data.items()}
+    if isinstance(data, list):
+        return [plain_copy(value) for value in data]
+    if data is None or isinstance(data, (str, int, float, bool)):
+        return data
+    return copy.deepcopy(data)
+
+
+@lru_cache(maxsize=4096)
+def _yaml_value(text: str):
+    # a sweep's cases repeat a few values many times: each text is parsed once
+    return load_yaml(text)
+
+
 def parse_override(text: str) -> tuple[list[str], Any]:
     """Split ``"dotted.key=value"``; the value is read as YAML (``0.002``, ``[1, 2]``, ``auto``)."""
     key, sep, value = text.partition("=")
     if not sep or not key.strip():
         raise ConfigError(f"--set: expected dotted.key=value, got {text!r}")
     try:
-        parsed = load_yaml(value)
+        parsed = plain_copy(_yaml_value(value))   # a copy: the cached value is shared
     except ConfigError as exc:
         raise ConfigError(f"--set {_key(key.strip().split('.'))}: {exc}") from None
     except yaml.YAMLError as exc:
@@ -105,7 +125,7 @@ def apply_overrides(settings: dict, overrides: list[str] | tuple[str, ...]) -> d
 
     List items are addressed by their index, e.g. ``mechanism.limbs.0.base_point=[0, -0.5, 0]``.
     """
-    result = copy.deepcopy(settings)
+    result = plain_copy(settings)
     for text in overrides:
         path, value = parse_override(text)
         node = result
