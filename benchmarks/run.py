@@ -333,8 +333,15 @@ def scaling_figure(scale: dict, path: Path) -> Path:
 
     fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
     runs = scale["runs"]
-    ax.plot([r["cases"] for r in runs], [r["s_per_case"] for r in runs], "o-",
-            label="whole study, snakemake --cores 2, clean")
+    cases = np.array([r["cases"] for r in runs])
+    per_case = np.array([r["s_per_case"] for r in runs])
+    # the spread of the repeated runs (min to max), where a study ran more than once
+    spread = np.array([[r["s_per_case"] - min(r.get("runs_s", [r["wall_s"]])) / r["cases"],
+                        max(r.get("runs_s", [r["wall_s"]])) / r["cases"] - r["s_per_case"]]
+                       for r in runs]).T
+    ax.errorbar(cases, per_case, yerr=spread, fmt="o-", capsize=3,
+                label="whole study, snakemake --cores 2, clean (median; bars: min to max)")
+    ax.margins(x=0.15, y=0.2)
     for r in runs:
         ax.annotate(f"{r['wall_s']:.0f} s, {r['max_rss_mb']:.0f} MB", (r["cases"], r["s_per_case"]),
                     textcoords="offset points", xytext=(5, 5), fontsize="small")
