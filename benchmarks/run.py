@@ -335,10 +335,9 @@ def scaling_figure(scale: dict, path: Path) -> Path:
     runs = scale["runs"]
     cases = np.array([r["cases"] for r in runs])
     per_case = np.array([r["s_per_case"] for r in runs])
-    # the spread of the repeated runs (min to max), where a study ran more than once
-    spread = np.array([[r["s_per_case"] - min(r.get("runs_s", [r["wall_s"]])) / r["cases"],
-                        max(r.get("runs_s", [r["wall_s"]])) / r["cases"] - r["s_per_case"]]
-                       for r in runs]).T
+    # the spread of the repeated runs (min to max) about the median
+    spread = np.array([[r["wall_s"] - min(r["runs_s"]), max(r["runs_s"]) - r["wall_s"]]
+                       for r in runs]).T / cases
     ax.errorbar(cases, per_case, yerr=spread, fmt="o-", capsize=3,
                 label="whole study, snakemake --cores 2, clean (median; bars: min to max)")
     ax.margins(x=0.15, y=0.2)

@@ -42,8 +42,16 @@ def _package_dir(path: Path, root: Path) -> Path:
     return root
 
 
-def _stage_files(part: str, root: Path, graph: dict[str, set[str]],
-                 known: dict[str, Path]) -> list[Path]:
+def _source_tree(root: Path) -> tuple[dict[str, set[str]], dict[str, Path], dict[Path, Path]]:
+    """What the stage digests are read from, found once: the package's import graph, its
+    modules by name, and its data files with the package folder each belongs to."""
+    data = {path: _package_dir(path, root) for path in root.rglob("*")
+            if path.is_file() and path.suffix in DATA_SUFFIXES and "__pycache__" not in path.parts}
+    return imports.import_graph(root), imports.modules(root), data
+
+
+def _stage_files(part: str, root: Path, tree) -> list[Path]:
+    graph, known, data = tree
     start = set()
     for entry in STAGES[part]:
         target = root / entry
@@ -51,9 +59,7 @@ def _stage_files(part: str, root: Path, graph: dict[str, set[str]],
                   if path == target or target in path.parents}
     files = {known[name] for name in imports.closure(start, graph)}
     packages = {path.parent for path in files}
-    files |= {path for path in root.rglob("*")
-              if path.is_file() and path.suffix in DATA_SUFFIXES
-              and "__pycache__" not in path.parts and _package_dir(path, root) in packages}
+    files |= {path for path, package in data.items() if package in packages}
     return sorted(files)
 
 
@@ -72,7 +78,7 @@ def source_files(part: str = "solver", root: Path = imports.ROOT) -> list[Path]:
     ``root`` is the package's source folder (another copy of it, in the tests)."""
     (part,) = _checked([part])
     root = Path(root)
-    return _stage_files(part, root, imports.import_graph(root), imports.modules(root))
+    return _stage_files(part, root, _source_tree(root))
 
 
 def source_digests(parts=tuple(STAGES), root: Path = imports.ROOT) -> dict[str, str]:
@@ -80,11 +86,11 @@ def source_digests(parts=tuple(STAGES), root: Path = imports.ROOT) -> dict[str, 
     the package's import graph (reading it takes about a second, and the workflow asks for
     every stage each time it starts)."""
     parts, root = _checked(parts), Path(root)
-    graph, known = imports.import_graph(root), imports.modules(root)
+    tree = _source_tree(root)
     out = {}
     for part in parts:
         h = hashlib.sha256()
-        for path in _stage_files(part, root, graph, known):
+        for path in _stage_files(part, root, tree):
             h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
         out[part] = h.hexdigest()
     return out
