@@ -33,8 +33,10 @@ onstart:
     # start together would otherwise each compile them (a first run of the default study took
     # 303 s against 229 s)
     from elastokin.solve.run import compile_kernels
+    from elastokin.study.lowpass import load_kernel
 
     seconds, _ = compile_kernels(STUDY.base_settings)
+    load_kernel()
     if seconds > 5:
         print(
             f"elastokin: solver kernels compiled in {seconds:.0f} s",

@@ -175,9 +175,8 @@ def dynamic_share(ds, trim: float = 0.05):
         The shares of the velocity and of the acceleration error, over the sweep's dimensions;
         None when the time step cannot resolve the cut-off frequency.
     """
-    # imported here: scipy.signal takes seconds to import, and only the cases and the sweeps
-    # need it, not every job that reads an indicator
-    from scipy.signal import butter, sosfiltfilt
+    # imported here: its kernel loads numba, which the jobs that only read indicators skip
+    from .lowpass import butter_lowpass_sos, filtfilt
 
     t = ds["time"].values
     n = len(t)
@@ -197,9 +196,8 @@ def dynamic_share(ds, trim: float = 0.05):
         # second-order sections: at the cut-offs of slender links (Wn ~ 1e-5) the transfer
         # function's coefficients lose every digit (b ~ Wn⁴) and its initial state can be
         # exactly singular
-        sos = butter(4, cutoff * 2 * dt, output="sos")
-        quasi_v = np.gradient(sosfiltfilt(sos, errors["displacement_error"][idx], axis=0), dt,
-                              axis=0)
+        sos = butter_lowpass_sos(4, cutoff * 2 * dt)
+        quasi_v = np.gradient(filtfilt(sos, errors["displacement_error"][idx]), dt, axis=0)
         quasi = (quasi_v, np.gradient(quasi_v, dt, axis=0))
         for k, q in enumerate(("velocity_error", "acceleration_error")):
             e = errors[q][idx]
