@@ -10,7 +10,9 @@ import xarray as xr
 import yaml
 from conftest import ROOT, SNAKEMAKE, TINY, run_snakemake
 
+from elastokin import provenance
 from elastokin.io.netcdf import read_dataset, write_dataset
+from elastokin.present.report.document import REPORTED_STAGES
 from elastokin.present.validation_figures import VALIDATION_FIGURES
 from elastokin.study.spec import load_study
 from elastokin.validation.convergence import balance_summary
@@ -103,6 +105,10 @@ def test_report_holds_every_figure_and_the_claims(tiny):
     assert html.count('class="verdict') == 11
     claims = yaml.safe_load((workdir / "results" / "tables" / "claims.json").read_text())
     assert [c["number"] for c in claims] == list(range(1, 12))
+    # the provenance section shows the source digests of the package that made the report
+    # (handed over by the workflow, not read again by the report job)
+    for stage, digest in provenance.source_digests(REPORTED_STAGES).items():
+        assert f"source digest: {stage}</td><td><code>{digest[:16]}</code>" in html
     pdf = (workdir / "results" / "report" / "report.pdf").read_bytes()
     assert pdf[:5] == b"%PDF-"
     assert pdf_pages(pdf) >= 3

@@ -38,5 +38,7 @@ rule report:
         figures=list(STUDY.figures),
         validation_figures=list(VALIDATION_FIGURES),
         source=SOURCE["report"],
+        # the stages' source digests, which the report shows, as the workflow computed them
+        digests=SOURCE,
     script:
         "../scripts/report.py"

@@ -28,4 +28,4 @@ with logged(smk.log[0]):
                  figures, smk.output.html, smk.output.pdf, validation=validation,
                  sensitivity=sensitivity, workspace=workspace,
                  optimisation=optimisation, readings=smk.input.readings, modes=modes,
-                 model_variants=smk.input.model_variants)
+                 model_variants=smk.input.model_variants, digests=smk.params.digests)

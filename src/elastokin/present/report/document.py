@@ -38,6 +38,9 @@ from .variants import model_variants_context
 
 TEMPLATE = "report.html.j2"
 
+#: The stages whose source digests the report's provenance section shows.
+REPORTED_STAGES = ("solver", "study", "plotting", "report")
+
 ASSUMPTIONS = (
     (
         "Kineto-elastodynamics (KED): the elastic motion is superposed on the nominal rigid-body "
@@ -223,9 +226,11 @@ def readings_context(readings, meta: dict) -> list[dict] | None:
 def build_context(meta: dict, base_case, table, claims: list[dict], figures: dict,
                   validation: dict | None = None, sensitivity: dict | None = None,
                   workspace: dict | None = None, optimisation: dict | None = None,
-                  readings=None, modes: dict | None = None) -> dict:
+                  readings=None, modes: dict | None = None,
+                  digests: dict[str, str] | None = None) -> dict:
     """Everything the template shows, as plain data (``validation``: see
-    :func:`validation_context`; ``modes``: see :func:`modes_context`)."""
+    :func:`validation_context`; ``modes``: see :func:`modes_context`; ``digests``: the stages'
+    :func:`~elastokin.provenance.source_digests`, read from the package when not given)."""
     ds = read_dataset(base_case) if isinstance(base_case, (str, os.PathLike)) else base_case
     settings = load_yaml(ds.attrs["configuration"])
     if isinstance(table, (str, os.PathLike)):
@@ -254,8 +259,9 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
         "created": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "versions": versions(),
         "digest": meta["digest"],
-        "source_digests": {part: digest[:16] for part, digest in source_digests(
-            ("solver", "study", "plotting", "report")).items()},
+        "source_digests": {part: digest[:16] for part, digest in (
+            digests or source_digests(REPORTED_STAGES)).items()
+            if part in REPORTED_STAGES},
         "base_case_file": Path(meta["base_case_file"]).name,
         "overrides": meta.get("overrides") or {},
         "n_cases": meta["n_cases"],
@@ -317,7 +323,8 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
                  sensitivity: dict | None = None,
                  workspace: dict | None = None,
                  optimisation: dict | None = None, readings=None,
-                 modes: dict | None = None, model_variants=None) -> dict[str, Path]:
+                 modes: dict | None = None, model_variants=None,
+                 digests: dict[str, str] | None = None) -> dict[str, Path]:
     """Write the report as HTML (and PDF).
 
     Parameters
@@ -342,12 +349,17 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
     model_variants
         The model-variant table or its CSV path; without it the report has no model-variant
         section.
+    digests
+        ``{stage: source digest}`` of at least :data:`REPORTED_STAGES`
+        (:func:`~elastokin.provenance.source_digests`), when the caller has them (the
+        workflow does: reading the package's import graph takes about a second); else read
+        here.
     """
     if isinstance(claims, (str, os.PathLike)):
         claims = json.loads(Path(claims).read_text())
     claims = [c if isinstance(c, dict) else c.as_dict() for c in claims]
     context = build_context(meta, base_case, table, claims, figures, validation, sensitivity,
-                            workspace, optimisation, readings, modes)
+                            workspace, optimisation, readings, modes, digests)
     # the model-variant section (model_variants: the CSV of elastokin.solve.variants)
     context["model_variants"] = model_variants_context(model_variants)
     html = render_html(context, template)
