@@ -172,9 +172,11 @@ def all_targets():
 
 # Job priorities. A study's longest chain is a chunk of cases -> its sweeps -> the indicator
 # table -> the claims -> the report: its jobs go first whenever they are ready, and the fixed
-# chapters (the validation studies) fill the cores around them, and the figures (priority 0)
-# come last. With the validation first, the cases of a 101-case study started 13 s late and
-# the study took 83 s instead of 70 s.
+# chapters that need no case (the validation studies and their figures, the modes and their
+# figure, the model variants) fill the cores around them, and the figures of the sweeps
+# (priority 0) come last. With the validation first, the cases of a 101-case study started
+# 13 s late and the study took 83 s instead of 70 s; with the modes and the model variants
+# among the figures, the mode-shape figure and the report ran alone on one core at the end.
 CASES_PRIORITY = 30
 SWEEPS_PRIORITY = 20
 VALIDATION_PRIORITY = 10
