@@ -171,15 +171,18 @@ def all_targets():
 
 
 # Job priorities. A study's longest chain is a chunk of cases -> its sweeps -> the indicator
-# table -> the claims -> the report: its jobs go first whenever they are ready, and the fixed
-# chapters that need no case (the validation studies and their figures, the modes and their
-# figure, the model variants) fill the cores around them, and the figures of the sweeps
-# (priority 0) come last. With the validation first, the cases of a 101-case study started
-# 13 s late and the study took 83 s instead of 70 s; with the modes and the model variants
-# among the figures, the mode-shape figure and the report ran alone on one core at the end.
+# table -> the claims -> the report: its jobs go first whenever they are ready. The fixed
+# chapters that need no case fill the cores around them, the longest of their chains first
+# (the OpenSees cross-check and the convergence studies, then their figures, then the modes
+# and their figure and the model variants), and the figures of the sweeps (priority 0) come
+# last. With the validation first, the cases of a 101-case study started 13 s late and the
+# study took 83 s instead of 70 s; with the modes and the model variants among the figures,
+# the mode-shape figure and the report ran alone on one core at the end; with them beside the
+# validation, the OpenSees cross-check started last and its figure job ran alone instead.
 CASES_PRIORITY = 30
 SWEEPS_PRIORITY = 20
 VALIDATION_PRIORITY = 10
+FIXED_CHAPTERS_PRIORITY = 5
 
 # On a cluster, the rules that read results (the sweeps, tables, Sobol indices, energy balances,
 # figures, the two small model studies and the report) go to the batch system as one job of this

@@ -14,7 +14,7 @@ rule modes_base:
         MODES_DATA,
     log:
         "results/logs/modes_base.log",
-    priority: VALIDATION_PRIORITY
+    priority: FIXED_CHAPTERS_PRIORITY
     group:
         AGGREGATION
     threads: 1
@@ -39,7 +39,7 @@ rule figures_mode_shapes:
         svg="results/figures/mode_shapes.svg",
     log:
         "results/logs/figures/mode_shapes.log",
-    priority: VALIDATION_PRIORITY
+    priority: FIXED_CHAPTERS_PRIORITY
     group:
         AGGREGATION
     threads: 1

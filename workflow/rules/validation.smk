@@ -27,7 +27,8 @@ rule validation_opensees:
         VALIDATION_DATA["opensees"],
     log:
         "results/logs/validation/opensees.log",
-    priority: VALIDATION_PRIORITY
+    # the longest of the fixed studies (its figure job waits for it): first among them
+    priority: VALIDATION_PRIORITY + 1
     threads: 1
     params:
         settings=STUDY.base_settings,

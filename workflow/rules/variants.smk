@@ -7,7 +7,7 @@ rule model_variants:
         "results/tables/model_variants.csv",
     log:
         "results/logs/model_variants.log",
-    priority: VALIDATION_PRIORITY
+    priority: FIXED_CHAPTERS_PRIORITY
     group:
         AGGREGATION
     threads: 1
