@@ -95,6 +95,10 @@ def filtfilt(sos: np.ndarray, x: np.ndarray) -> np.ndarray:
     forwards then backwards over the signal extended at either end by its point reflection
     (odd extension) of ``3 (2 n_sections + 1)`` samples.
 
+    ``sos`` (n_sections, 6) holds rows ``[b0, b1, b2, 1, a1, a2]`` of sections of second
+    order (b2, a2 ≠ 0), as :func:`butter_lowpass_sos` makes them; SciPy shortens the
+    extension for first-order sections, which this function does not take.
+
     Raises
     ------
     ValueError
