@@ -328,11 +328,13 @@ def test_sparse_modal_analysis_refuses_a_mass_that_is_not_positive_definite():
 
 
 @pytest.mark.parametrize("overrides", [(), ("discretization.element=hermite3",
-                                            "model.shear_deformation=true"), JOINTS])
+                                            "model.shear_deformation=true"), JOINTS,
+                                       ("discretization.elements_per_link=40",)])
 def test_strains_in_blocks_equal_the_recovery_rows_applied_to_scaled_link_vectors(overrides):
     # the definition (docs/model.md §4.5): ε_s = Σ_i R_si ζ_i L_e^(d_i − order), each link
-    # vector scaled entry by entry; the grouped-power product and the blocks of instants must
-    # give it to round-off
+    # vector scaled entry by entry; the compiled pass over the rows grouped by power (which
+    # skips the zeros of R) and the blocks of instants must give it to round-off, on short
+    # links and on long ones (40 elements: 240 link DOF)
     from elastokin.fe import elements
     from elastokin.fe.assembly import STRAIN_ORDERS
 

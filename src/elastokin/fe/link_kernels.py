@@ -178,3 +178,21 @@ def link_product_along(scale, order, band, free, tip, T, M0, X):
                     acc += M0[k, i, j] * x[j]
                 out[i] += acc
     return Y
+
+
+@njit(cache=True)
+def rows_by_powers(zeta, Le, indptr, indices, data, row_power, row_out, powers, out):
+    """out[i, row_out[r]] += Le[i]^powers[row_power[r]] · (R ζ_i)_r over the rows r of a sparse
+    R (CSR: ``indptr``, ``indices``, ``data``), for link vectors zeta (n, N) with element
+    lengths Le (n,), m: the strain recovery of :func:`elastokin.fe.recovery.recovered` in one
+    pass, each power of an element length evaluated once, the zeros of R skipped (a station
+    reads the DOF of two nodes of the link)."""
+    lp = np.empty(powers.size)
+    for i in range(zeta.shape[0]):
+        for p in range(powers.size):
+            lp[p] = Le[i] ** powers[p]
+        for r in range(indptr.size - 1):
+            acc = 0.0
+            for j in range(indptr[r], indptr[r + 1]):
+                acc += data[j] * zeta[i, indices[j]]
+            out[i, row_out[r]] += lp[row_power[r]] * acc

@@ -143,14 +143,6 @@ def rows_applied(X: np.ndarray, rows: np.ndarray, sparse, dense_limit: int) -> n
 
 
 @lru_cache(maxsize=64)
-def _sparse_blocks(link, requests: tuple[tuple[str, int], ...]):
-    """:func:`_stacked_blocks` as a ``scipy.sparse`` array (for long links)."""
-    import scipy.sparse
-
-    return scipy.sparse.csr_array(_stacked_blocks(link, requests)[1])
-
-
-@lru_cache(maxsize=64)
 def _power_blocks(link, quantity: str, order: int) -> tuple[np.ndarray, np.ndarray]:
     """The recovery rows of ``quantity`` split by the power of L_e they need: (powers (P,),
     blocks (P n_s, N)), block p the rows on the DOF whose d_i − order is powers[p]."""
@@ -172,8 +164,7 @@ def _stacked_blocks(link, requests: tuple[tuple[str, int], ...]
     return tuple(powers for powers, _ in parts), np.concatenate([b for _, b in parts])
 
 
-def recovered(link, requests, zeta: np.ndarray, Le: np.ndarray, dense_limit: int
-              ) -> dict[str, np.ndarray]:
+def recovered(link, requests, zeta: np.ndarray, Le: np.ndarray) -> dict[str, np.ndarray]:
     """Σ_i R_si ζ_i L_e^(d_i − order) at the stations (..., n_s) of link vectors zeta (..., N)
     with element lengths Le (...,), m, for each (quantity, order) of ``requests``, R the
     recovery matrix of ``quantity`` of ``link`` (a :class:`~elastokin.fe.assembly.LinkModel`):
@@ -181,18 +172,41 @@ def recovered(link, requests, zeta: np.ndarray, Le: np.ndarray, dense_limit: int
     {quantity: (..., n_s)}.
 
     The derivative orders d_i take two or three values, so the rows are split by the power of
-    L_e they need, the rows of every quantity applied in one product, then weighted by a few
-    powers per link: no power or scaling of the (long) link vectors themselves
-    (:func:`rows_applied` up to ``dense_limit`` link DOF).
+    L_e they need (:func:`_power_blocks`), and the rows of every quantity are applied in one
+    compiled pass over the link vectors that skips the zeros of R
+    (:func:`~elastokin.fe.link_kernels.rows_by_powers`, linear in N): no power or scaling of
+    the (long) link vectors themselves.
     """
-    requests = tuple((quantity, int(order)) for quantity, order in requests)
-    powers, blocks = _stacked_blocks(link, requests)
-    Y = rows_applied(zeta, blocks, lambda: _sparse_blocks(link, requests), dense_limit)
-    n_s = link.station_fraction.size
-    out, first = {}, 0
-    for (quantity, _), p in zip(requests, powers, strict=True):
-        part = Y[..., first:first + p.size * n_s].reshape(*zeta.shape[:-1], p.size, n_s)
-        out[quantity] = np.einsum("...p,...ps->...s", Le[..., None] ** p, part)
-        first += p.size * n_s
-    return out
+    from .link_kernels import rows_by_powers
 
+    requests = tuple((quantity, int(order)) for quantity, order in requests)
+    indptr, indices, data, row_power, row_out, powers = _compressed_rows(link, requests)
+    n_s = link.station_fraction.size
+    flat = np.ascontiguousarray(zeta, dtype=float).reshape(-1, zeta.shape[-1])
+    out = np.zeros((flat.shape[0], len(requests) * n_s))
+    rows_by_powers(flat, np.ascontiguousarray(Le, dtype=float).reshape(-1), indptr, indices,
+                   data, row_power, row_out, powers, out)
+    out = out.reshape(*zeta.shape[:-1], len(requests), n_s)
+    return {quantity: out[..., q, :] for q, (quantity, _) in enumerate(requests)}
+
+
+@lru_cache(maxsize=64)
+def _compressed_rows(link, requests: tuple[tuple[str, int], ...]):
+    """The rows of :func:`_stacked_blocks` for :func:`~elastokin.fe.link_kernels.rows_by_powers`:
+    their CSR arrays, each row's power (an index into the powers of all requests, end to end)
+    and its output column (request q, station s: q n_s + s)."""
+    import scipy.sparse
+
+    all_powers, blocks = _stacked_blocks(link, requests)
+    n_s = link.station_fraction.size
+    row_power, row_out, first = [], [], 0
+    for q, powers in enumerate(all_powers):
+        for p in range(powers.size):
+            row_power += [first + p] * n_s
+            row_out += [q * n_s + s for s in range(n_s)]
+        first += powers.size
+    csr = scipy.sparse.csr_array(blocks)
+    csr.sort_indices()
+    return (csr.indptr.astype(np.int64), csr.indices.astype(np.int64), csr.data.astype(float),
+            np.array(row_power, dtype=np.int64), np.array(row_out, dtype=np.int64),
+            np.concatenate(all_powers).astype(float))

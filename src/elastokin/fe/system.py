@@ -443,7 +443,7 @@ class SystemAssembler:
         requests = list(STRAIN_ORDERS.items())
         if self.link.shear is not None:
             requests += [("shear curvature_v", 2), ("shear curvature_w", 2)]
-        out = recovered(self.link, requests, zeta, Le, _DENSE_PRODUCT_LIMIT)
+        out = recovered(self.link, requests, zeta, Le)
         if self.link.shear is not None:
             # Timoshenko curvature θ′ = v″_EB / (1 + Φ) + Φ/(1 + Φ) (θ_b − θ_a)/L_e
             from .timoshenko import shear_parameter
