@@ -184,6 +184,52 @@ def test_product_sweep_is_a_grid_of_plain_coordinates(tmp_path):
         platform_material="aluminium", link_material="steel").mean()) == pytest.approx(4e-5)
 
 
+def _sweep_by_xarray(monkeypatch, data, sweep):
+    from elastokin.study import sweeps
+
+    with monkeypatch.context() as m:
+        m.setattr(sweeps, "stacked_alike", lambda *args: None)
+        return combine_sweep(data, sweep)
+
+
+def test_a_product_sweep_stacked_by_numpy_is_the_one_xarray_combines(monkeypatch):
+    # the truth is xarray's own combine_nested of the same datasets: which coordinates gain
+    # which dimensions (those along which they differ, the last first), which attributes stay
+    from elastokin.study import sweeps
+    from elastokin.study.spec import Parameter
+
+    p = Parameter("platform.mass", "platform_mass", (26.0, 36.0), units="kg")
+    q = Parameter("section.radius", "section_radius", (0.015, 0.02, 0.025), units="m")
+    cases = [f"m{a}-r{b}" for a in p.values for b in q.values]
+    sweep = Sweep("grid", "product", (p, q), tuple(cases))
+    data = []
+    for i, (mass, radius) in enumerate((a, b) for a in p.values for b in q.values):
+        ds = fake_case(displacement=1e-5 * (i + 1), f1=90.0 + radius * 1e3, platform_mass_kg=mass,
+                       link_radius_m=radius, link_material="steel", shared=np.arange(3.0),
+                       conflicting=f"case {i}", nan=float("nan"))
+        # a coordinate that differs along the radii only, one that all cases share
+        data.append(ds.assign_coords(section_area=np.pi * radius ** 2, gravity=9.81))
+    assert sweeps.stacked_alike(data, sweep.dims, sweep.shape) is not None
+    fast, slow = combine_sweep(data, sweep), _sweep_by_xarray(monkeypatch, data, sweep)
+    xr.testing.assert_identical(fast.assign_attrs(created=""), slow.assign_attrs(created=""))
+    for name, var in slow.variables.items():
+        assert (fast[name].dims, fast[name].dtype) == (var.dims, var.dtype), name
+    assert fast["section_area"].dims == ("section_radius",) and fast["gravity"].dims == ()
+    assert "conflicting" not in fast.attrs and fast.attrs["shared"].tolist() == [0, 1, 2]
+
+
+def test_a_sweep_of_cases_unlike_each_other_is_combined_by_xarray(monkeypatch):
+    # the cases of other path lengths do not stack: xarray joins their times (outer join)
+    from elastokin.study import sweeps
+
+    sweep = one_dim_sweep("trajectory.duration", "duration", [1.0, 2.0])
+    sweep = Sweep("duration", "product", sweep.parameters, sweep.cases)
+    data = [fake_case(n_t=201, duration=1.0), fake_case(n_t=401, duration=2.0)]
+    assert sweeps.stacked_alike(data, sweep.dims, sweep.shape) is None
+    ds = combine_sweep(data, sweep)
+    assert ds.sizes["time"] == 401 and np.isnan(ds["displacement_error_magnitude"][0, -1])
+
+
 # ---- indicators ------------------------------------------------------------------------------
 
 def test_indicators_of_known_signals():
