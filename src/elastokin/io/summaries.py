@@ -114,16 +114,33 @@ def unstacked(part: xr.Dataset) -> dict[str, xr.Dataset]:
     stored = {name: var for name, var in part.data_vars.items() if name != _ATTRIBUTES}
     dims = {d for var in stored.values() for d in var.dims}
     data = [v for v in stored if v.removesuffix(_COORDINATE_SUFFIX) not in coords]
+    names = part[SUMMARY_DIM].values.tolist()
+    texts = part[_ATTRIBUTES].values
+    shared = all(_same_rows(stored[_stored(c, dims)].values) for c in coords)
+    if shared and names:
+        # the cases share their coordinates: each case is a shallow copy of the first with
+        # its own data, a third of the time of a new dataset (whose constructor indexes the
+        # dimension coordinates again)
+        template = xr.Dataset({v: _of_case(stored[v], 0) for v in data},
+                              coords={c: _of_case(stored[_stored(c, dims)], 0) for c in coords})
+        values = {v: stored[v].values for v in data}
     out = {}
-    for k, name in enumerate(part[SUMMARY_DIM].values.tolist()):
-        attrs = json.loads(str(part[_ATTRIBUTES].values[k]))
-
-        # a plain constructor indexes the dimension coordinates again
+    for k, name in enumerate(names):
+        attrs = {key: _restored(value) for key, value in json.loads(str(texts[k])).items()}
+        if shared:
+            ds = template.copy(deep=False, data={v: values[v][k] for v in data})
+            ds.attrs = attrs
+            out[str(name)] = ds
+            continue
         out[str(name)] = xr.Dataset(
             {v: _of_case(stored[v], k) for v in data},
-            coords={c: _of_case(stored[_stored(c, dims)], k) for c in coords},
-            attrs={key: _restored(value) for key, value in attrs.items()})
+            coords={c: _of_case(stored[_stored(c, dims)], k) for c in coords}, attrs=attrs)
     return out
+
+
+def _same_rows(values: np.ndarray) -> bool:
+    """Whether every case (row) of a stacked coordinate holds the first one's values."""
+    return bool((values == values[:1]).all())
 
 
 def write_summary(datasets: dict[str, xr.Dataset], path: str | os.PathLike,
