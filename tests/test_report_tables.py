@@ -58,5 +58,5 @@ def test_a_summarised_balance_table_keeps_the_failures_and_counts_every_case():
         attrs={"energy_tolerance": 1e-6, "equation_tolerance": 1e-10})
     out = balance_tables(ds)
     assert out["shown"] == TABLE_CASES and out["total"] == n
-    assert [r["case"] for r in out["rows"][:2]] == ["c37", "c5"]
+    assert [r["case"] for r in out["rows"][:4]] == ["c37", "c5", "c0", "c1"]   # ties in order
     assert out["counts"] == {"passed": 2 * n - 1, "failed": 1, "checked": 2 * n}

@@ -106,9 +106,10 @@ def _wide_table(rows, params: list[str], labels: dict, columns) -> dict:
     chosen per column (fractions in %).
     """
     # one lookup (case, quantity, statistic, limb) -> value instead of a filter per cell
-    value = dict(zip(zip(rows["case"], rows["quantity"], rows["statistic"], rows["limb"]),
-                     rows["value"].astype(float)))
-    cases = list(dict.fromkeys(rows["case"]))
+    # (as lists: iterating pandas' string columns costs a third of a second a thousand cases)
+    keys = [rows[c].tolist() for c in ("case", "quantity", "statistic", "limb")]
+    value = dict(zip(zip(*keys), rows["value"].to_numpy(float).tolist()))
+    cases = list(dict.fromkeys(keys[0]))
     scales = {}
     for header, q, s, lb, units in columns:
         v = [abs(value[c, q, s, lb]) for c in cases if (c, q, s, lb) in value]

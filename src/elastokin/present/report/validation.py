@@ -6,6 +6,8 @@ from __future__ import annotations
 import math
 import os
 
+import numpy as np
+
 from ...io.netcdf import read_dataset
 from ...quantities import format_quantity
 from ..validation_figures import VALIDATION_FIGURES
@@ -159,14 +161,15 @@ def balance_tables(ds) -> dict:
         return float(ds["equation_tolerance"].sel(case=c) if per_case
                      else ds.attrs["equation_tolerance"])
 
-    def closeness(c) -> float:
-        return max(float(ds["relative_energy_residual"].sel(case=c))
-                   / ds.attrs["energy_tolerance"],
-                   float(ds["max_equation_residual"].sel(case=c)) / tolerance(c))
-
     cases = list(ds["case"].values)
     if len(cases) > TABLE_CASES:
-        cases = sorted(cases, key=closeness, reverse=True)[:TABLE_CASES]
+        # each case's residuals over their tolerances, the nearest first (ties in case order)
+        tolerances = (ds["equation_tolerance"].values if per_case
+                      else ds.attrs["equation_tolerance"])
+        closeness = np.maximum(
+            ds["relative_energy_residual"].values / ds.attrs["energy_tolerance"],
+            ds["max_equation_residual"].values / tolerances)
+        cases = [cases[k] for k in np.argsort(-closeness, kind="stable")[:TABLE_CASES]]
     rows = [{"case": str(c),
              "time_step": format_quantity(float(ds["time_step"].sel(case=c)), "s"),
              "n_steps": int(ds["n_steps"].sel(case=c)),
