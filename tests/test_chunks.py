@@ -129,12 +129,16 @@ def test_a_sweep_beyond_its_histories_limit_keeps_the_same_indicators(chunk):
 
 
 def test_balances_read_the_same_from_indicators_only(chunk):
-    # the full datasets give β from their configuration, those of indicators from their own
-    # attribute (config/reference.yaml: average acceleration)
+    # every case dataset keeps β (config/reference.yaml: average acceleration); one written
+    # without it gives β from its configuration
     _, names, full, small = chunk
     xr.testing.assert_allclose(balance_summary(full, names), balance_summary(small, names),
                                rtol=1e-12)
-    assert {read_dataset(p).attrs.get("newmark_beta") for p in small} == {None, 0.25}
+    assert {read_dataset(p).attrs.get("newmark_beta") for p in [*full, *small]} == {0.25}
+    without = [read_dataset(p) for p in full]
+    for ds in without:
+        del ds.attrs["newmark_beta"]
+    xr.testing.assert_identical(balance_summary(without, names), balance_summary(full, names))
 
 
 def test_the_cache_keeps_finished_cases_when_one_case_fails(tmp_path):

@@ -184,18 +184,25 @@ def test_product_sweep_is_a_grid_of_plain_coordinates(tmp_path):
         platform_material="aluminium", link_material="steel").mean()) == pytest.approx(4e-5)
 
 
-def _sweep_by_xarray(monkeypatch, data, sweep):
+def _stacked_and_by_xarray(monkeypatch, data, sweep):
+    """The sweep of ``data`` stacked by numpy (checked to be taken) and combined by xarray,
+    both checked identical, dimension order and dtypes included."""
     from elastokin.study import sweeps
 
+    assert sweeps.stacked_alike(data, sweep.dims, sweep.shape) is not None
+    fast = combine_sweep(data, sweep)
     with monkeypatch.context() as m:
         m.setattr(sweeps, "stacked_alike", lambda *args: None)
-        return combine_sweep(data, sweep)
+        slow = combine_sweep(data, sweep)
+    xr.testing.assert_identical(fast.assign_attrs(created=""), slow.assign_attrs(created=""))
+    for name, var in slow.variables.items():
+        assert (fast[name].dims, fast[name].dtype) == (var.dims, var.dtype), name
+    return fast
 
 
 def test_a_product_sweep_stacked_by_numpy_is_the_one_xarray_combines(monkeypatch):
     # the truth is xarray's own combine_nested of the same datasets: which coordinates gain
     # which dimensions (those along which they differ, the last first), which attributes stay
-    from elastokin.study import sweeps
     from elastokin.study.spec import Parameter
 
     p = Parameter("platform.mass", "platform_mass", (26.0, 36.0), units="kg")
@@ -209,13 +216,19 @@ def test_a_product_sweep_stacked_by_numpy_is_the_one_xarray_combines(monkeypatch
                        conflicting=f"case {i}", nan=float("nan"))
         # a coordinate that differs along the radii only, one that all cases share
         data.append(ds.assign_coords(section_area=np.pi * radius ** 2, gravity=9.81))
-    assert sweeps.stacked_alike(data, sweep.dims, sweep.shape) is not None
-    fast, slow = combine_sweep(data, sweep), _sweep_by_xarray(monkeypatch, data, sweep)
-    xr.testing.assert_identical(fast.assign_attrs(created=""), slow.assign_attrs(created=""))
-    for name, var in slow.variables.items():
-        assert (fast[name].dims, fast[name].dtype) == (var.dims, var.dtype), name
+    fast = _stacked_and_by_xarray(monkeypatch, data, sweep)
     assert fast["section_area"].dims == ("section_radius",) and fast["gravity"].dims == ()
     assert "conflicting" not in fast.attrs and fast.attrs["shared"].tolist() == [0, 1, 2]
+
+
+def test_a_zip_sweep_stacked_by_numpy_is_the_one_xarray_concatenates(monkeypatch):
+    # parameters varied together: one dimension, xarray's concat the truth
+    sweep = one_dim_sweep("platform.mass", "platform_mass", [26.0, 31.0, 36.0])
+    data = [fake_case(displacement=1e-5 * m, platform_mass_kg=m, link_material="steel",
+                      conflicting=f"case {m}").assign_coords(gravity=9.81)
+            for m in (26.0, 31.0, 36.0)]
+    fast = _stacked_and_by_xarray(monkeypatch, data, sweep)
+    assert fast["case"].dims == ("platform_mass",) and fast["gravity"].dims == ()
 
 
 def test_a_sweep_of_cases_unlike_each_other_is_combined_by_xarray(monkeypatch):

@@ -10,9 +10,10 @@ Layout of a summary (CF-1.10, written atomically by :func:`write_summary`):
 
 - the datasets are stacked along the dimension :data:`SUMMARY_DIM` (``case``), whose
   coordinate holds the case names;
-- the datasets with the first one's layout (the sizes of their dimensions, their coordinates
-  and variables) are in the root group; any others (cases of other path lengths, or of a model
-  option with more indicators) in one group for each other layout, ``part2``, ``part3``, …;
+- the datasets with the first one's layout (:func:`layout`: the sizes of their dimensions,
+  their coordinates and variables and the kinds of their dtypes) are in the root group; any
+  others (cases of other path lengths, or of a model option with more indicators) in one
+  group for each other layout, ``part2``, ``part3``, …;
 - the coordinates of each dataset (``modal_time``, ``mode``, …) are stacked like its variables,
   so cases whose coordinate values differ keep their own (the attribute ``case_coordinates``
   of each part names them; the coordinate of a dimension ``d`` is stored as
@@ -63,11 +64,11 @@ def _restored(value):
     return value
 
 
-def _layout(ds: xr.Dataset) -> tuple:
-    """What cases must share to be stacked: their coordinates' names, the sizes of their
-    dimensions and each variable's name and dimensions."""
+def layout(ds: xr.Dataset) -> tuple:
+    """What datasets must share to be stacked by numpy: their coordinates' names, the sizes of
+    their dimensions and each variable's name, dimensions and kind of dtype."""
     return (tuple(ds.coords), tuple(sorted(ds.sizes.items())),
-            tuple((name, var.dims) for name, var in ds.variables.items()))
+            tuple((name, var.dims, var.dtype.kind) for name, var in ds.variables.items()))
 
 
 def _stored(name: str, dims) -> str:
@@ -82,7 +83,7 @@ def stacked_parts(datasets: dict[str, xr.Dataset]) -> list[xr.Dataset]:
     layout (dimension sizes, coordinates, variables), in the order the cases first come."""
     by_layout: dict[tuple, list[str]] = {}
     for name, ds in datasets.items():
-        by_layout.setdefault(_layout(ds), []).append(name)
+        by_layout.setdefault(layout(ds), []).append(name)
     parts = []
     for (coords, *_), names in by_layout.items():
         group = [datasets[n] for n in names]

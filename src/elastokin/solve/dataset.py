@@ -147,6 +147,7 @@ def to_dataset(case: Case, result: CaseResult) -> xr.Dataset:
         "element": case.discretization.element,
         "elements_per_link": case.discretization.elements_per_link,
         "n_dof": result.n_dof,
+        "newmark_beta": case.integration.beta,
         "rayleigh_mass_coefficient": a,
         "rayleigh_stiffness_coefficient": b,
         "damping_frequencies_hz": np.asarray(result.damping_frequencies),

@@ -14,7 +14,6 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..io import yamltext
 from ..io.netcdf import global_attributes
 from ..quantities import ERROR_QUANTITIES
 from .spec import BASE, CASE_PROPERTIES
@@ -150,10 +149,6 @@ def case_indicators(ds: xr.Dataset) -> xr.Dataset:
         "time_step_s": float(time[1] - time[0]) if time.size > 1 else np.nan,
         "n_steps": int(time.size - 1),
     })
-    if "configuration" in ds.attrs:
-        # the balances of the validation chapter need β of every case: read once here
-        out.attrs["newmark_beta"] = float(
-            yamltext.load(ds.attrs["configuration"])["integration"]["beta"])
     return out
 
 

@@ -15,6 +15,7 @@ import numpy as np
 import xarray as xr
 
 from ..io.netcdf import global_attributes, read_dataset
+from ..io.summaries import layout
 from .indicators import case_indicators, indicator_sources
 from .spec import BASE, CASE_PROPERTIES, Parameter, Sweep
 
@@ -54,8 +55,6 @@ def combine_sweep(datasets, sweep: Sweep, histories_max_cases: int | None = None
                 extra[attr] = xr.Variable((), ds.attrs[attr], {
                     "long_name": long_name, **({"units": units} if units else {})})
         extras.append(extra)
-    prepared = [ds.assign_coords(extra) for ds, extra in zip(datasets, extras)] \
-        if sweep.mode != "product" or not sweep.parameters else None
     attrs = {**global_attributes(f"elastokin KED sweep {sweep.name!r}",
                                  f"sweep {sweep.name!r} of {len(datasets)} cases combined"),
              "sweep": sweep.name, "sweep_description": sweep.description,
@@ -65,7 +64,7 @@ def combine_sweep(datasets, sweep: Sweep, histories_max_cases: int | None = None
                                  else "as the case datasets store them"),
              "base_case": BASE}
     if not sweep.parameters:
-        out = prepared[0].copy()
+        out = datasets[0].assign_coords(extras[0])
         out.attrs.update(attrs)
         return out
 
@@ -75,21 +74,15 @@ def combine_sweep(datasets, sweep: Sweep, histories_max_cases: int | None = None
         arr = np.asarray(values, dtype=float if p.numeric else str)
         return arr, meta
 
-    if sweep.mode == "zip":
-        dim = sweep.dims[0]
-        out = xr.concat(prepared, dim=dim, join="outer", combine_attrs="drop_conflicts",
-                        coords="different", compat="equals")
-        for p in sweep.parameters:
-            arr, meta = coord(p, p.values)
-            out = out.assign_coords({p.name: (dim, arr, meta)})
-    else:
-        out = stacked_alike(datasets, sweep.dims, sweep.shape, extras)
-        if out is None:
-            out = _combined_nested([ds.assign_coords(extra) for ds, extra in
-                                    zip(datasets, extras)], sweep.dims, sweep.shape)
-        for p in sweep.parameters:
-            arr, meta = coord(p, p.values)
-            out = out.assign_coords({p.name: (p.name, arr, meta)})
+    out = stacked_alike(datasets, sweep.dims, sweep.shape, extras)
+    if out is None:
+        out = _combined_nested([ds.assign_coords(extra) for ds, extra in zip(datasets, extras)],
+                               sweep.dims, sweep.shape)
+    for p in sweep.parameters:
+        # zip: every parameter along the first one's dimension
+        arr, meta = coord(p, p.values)
+        out = out.assign_coords({p.name: (sweep.dims[0] if sweep.mode == "zip" else p.name,
+                                          arr, meta)})
     for attr in ("case", "configuration", *CASE_PROPERTIES):
         out.attrs.pop(attr, None)
     # the cases' global attributes (CF's among them) that all cases share, then the sweep's
@@ -100,13 +93,16 @@ def combine_sweep(datasets, sweep: Sweep, histories_max_cases: int | None = None
 def _combined_nested(datasets, dims, shape) -> xr.Dataset:
     """The datasets (C order over ``shape``) combined along ``dims`` by xarray: the outer join
     of their indexes, the coordinates that differ and every data variable concatenated, the
-    attributes that conflict dropped."""
+    attributes that conflict dropped (along one dimension, the ``concat`` that
+    ``combine_nested`` would call)."""
+    options = {"join": "outer", "combine_attrs": "drop_conflicts", "coords": "different",
+               "compat": "equals"}
+    if len(dims) == 1:
+        return xr.concat(list(datasets), dim=dims[0], **options)
     nested: Any = list(datasets)
     for n in reversed(shape[1:]):
         nested = [nested[i:i + n] for i in range(0, len(nested), n)]
-    return xr.combine_nested(nested, concat_dim=list(dims), join="outer",
-                             combine_attrs="drop_conflicts", coords="different",
-                             compat="equals")
+    return xr.combine_nested(nested, concat_dim=list(dims), **options)
 
 
 def _same(a, b) -> bool:
@@ -166,12 +162,6 @@ def _varies(values: np.ndarray, axis: int) -> bool | None:
     return True if not per_slice.any() else None
 
 
-def _layout(ds: xr.Dataset) -> tuple:
-    return (tuple(ds.data_vars), tuple(ds.coords),
-            tuple((name, var.dims, var.shape, var.dtype.kind)
-                  for name, var in ds.variables.items()))
-
-
 def stacked_alike(datasets, dims, shape, extras=None) -> xr.Dataset | None:
     """:func:`_combined_nested` of datasets that share their layout (variables, dimensions,
     sizes) and their indexes, each with the coordinates ``extras`` (a dict of variables a
@@ -186,11 +176,15 @@ def stacked_alike(datasets, dims, shape, extras=None) -> xr.Dataset | None:
     """
     extras = extras or [{}] * len(datasets)
     first, extra = datasets[0], extras[0]
-    layout = (_layout(first), [(k, v.dims, v.dtype.kind) for k, v in extra.items()])
+
+    def alike(ds, ex) -> tuple:
+        return layout(ds), [(k, v.dims, v.dtype.kind) for k, v in ex.items()]
+
+    reference = alike(first, extra)
     indexes = list(first.xindexes)
     for ds, ex in zip(datasets[1:], extras[1:]):
-        if (_layout(ds), [(k, v.dims, v.dtype.kind) for k, v in ex.items()]) != layout or \
-                not all(ds.variables[name].equals(first.variables[name]) for name in indexes):
+        if alike(ds, ex) != reference or not all(
+                ds.variables[name].equals(first.variables[name]) for name in indexes):
             return None
     shape = tuple(shape)
     variables = {}

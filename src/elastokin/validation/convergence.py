@@ -191,8 +191,8 @@ def _amplification(ds: xr.Dataset, time_step: float) -> float:
     when the dataset has neither)."""
     if "natural_frequency" not in ds or "configuration" not in ds.attrs:
         return NAN
-    beta = ds.attrs.get("newmark_beta")          # a dataset of indicators holds it
-    if beta is None:
+    beta = ds.attrs.get("newmark_beta")
+    if beta is None:                             # a dataset written before it was kept
         beta = yamltext.load(ds.attrs["configuration"])["integration"]["beta"]
     return newmark_amplification(time_step, beta, float(ds["natural_frequency"][..., 0].min()))
 
