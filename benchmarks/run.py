@@ -24,6 +24,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse
 import json
 import platform
+import resource
 import shutil
 import subprocess
 import sys
@@ -201,24 +202,39 @@ def study_time(configfile: str | None, repeat: int = 1) -> dict:
     return {"median_s": float(np.median(runs)), "runs_s": runs}
 
 
-def process_rate(repeat: int = 3) -> dict:
+def process_rate(repeat: int = 5) -> dict:
     """Whole-process cost of a case from the command line (`elastokin run`, new process): the
     reference case over 1 s (5,000 steps) and 6 s (30,000 steps) of its circle; the marginal
-    rate is the extra steps over the extra time."""
+    rate is the extra steps over the extra time. Run with the command's default threads (a
+    second thread reduces the blocks of steps where the process has two cores) and with
+    ``--threads 1``, interleaved; each also as CPU time (user + system of the process), the
+    cost a case has where every core runs a case of its own."""
     out = {}
-    for duration in (1, 6):
-        runs = []
-        for _ in range(repeat):
-            with tempfile.TemporaryDirectory() as tmp:
-                start = time.perf_counter()
-                subprocess.run([sys.executable, "-m", "elastokin.cli", "run", str(REFERENCE),
-                                "-o", str(Path(tmp) / "case.nc"), "--set",
-                                f"trajectory.duration={duration}"], check=True,
-                               capture_output=True)
-                runs.append(time.perf_counter() - start)
-        out[f"process_{duration}s_path_s"] = float(np.median(runs))
-    out["process_marginal_steps_per_s"] = 25000 / (out["process_6s_path_s"]
-                                                   - out["process_1s_path_s"])
+    threads = {"": [], "_one_thread": ["--threads", "1"]}
+    runs = {(label, duration): [] for label in threads for duration in (1, 6)}
+    cpu = {key: [] for key in runs}
+    for _ in range(repeat):
+        for label, extra in threads.items():
+            for duration in (1, 6):
+                with tempfile.TemporaryDirectory() as tmp:
+                    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+                    start = time.perf_counter()
+                    subprocess.run([sys.executable, "-m", "elastokin.cli", "run",
+                                    str(REFERENCE), "-o", str(Path(tmp) / "case.nc"), "-q",
+                                    "--set", f"trajectory.duration={duration}", *extra],
+                                   check=True, capture_output=True)
+                    runs[label, duration].append(time.perf_counter() - start)
+                    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+                    cpu[label, duration].append(after.ru_utime - before.ru_utime
+                                                + after.ru_stime - before.ru_stime)
+    for label in threads:
+        for duration in (1, 6):
+            out[f"process_{duration}s_path{label}_s"] = float(np.median(runs[label, duration]))
+            out[f"process_{duration}s_path{label}_cpu_s"] = float(np.median(cpu[label,
+                                                                                duration]))
+        for kind in ("", "_cpu"):
+            out[f"process_marginal{label}{kind}_steps_per_s"] = 25000 / (
+                out[f"process_6s_path{label}{kind}_s"] - out[f"process_1s_path{label}{kind}_s"])
     return out
 
 
@@ -453,6 +469,9 @@ def main(argv=None) -> int:
                  out["process_1s_path_s"], ""))
     rows.append(("whole process, marginal steps/s (1 s vs 6 s path)",
                  out["process_marginal_steps_per_s"], ">= 30000"))
+    rows.append(("  the same, --threads 1", out["process_marginal_one_thread_steps_per_s"], ""))
+    rows.append(("  the same in CPU time, --threads 1",
+                 out["process_marginal_one_thread_cpu_steps_per_s"], ""))
     rows.append(("fixed cost of a case inside a chunk, s", out["chunk_fixed_cost_s"], "<= 0.15"))
     width = max(len(r[0]) for r in rows)
     for name, value, target in rows:
@@ -470,10 +489,14 @@ def _print_scale(out: dict) -> None:
         print(f"workspace map: {w['poses']} poses ({w['analysed']} analysed) in "
               f"{w['wall_s']:.1f} s on {w['n_jobs']} processes (target <= 60 s)")
     if "process_marginal_steps_per_s" in out:
-        print(f"whole process: {out['process_1s_path_s']:.2f} s (1 s path), "
-              f"{out['process_6s_path_s']:.2f} s (6 s path): marginal "
-              f"{out['process_marginal_steps_per_s']:.0f} steps/s; fixed cost of a case in a "
-              f"chunk {out['chunk_fixed_cost_s']:.3f} s")
+        for label, name in (("", "default threads"), ("_one_thread", "--threads 1")):
+            print(f"whole process, {name}: {out[f'process_1s_path{label}_s']:.2f} s (1 s "
+                  f"path), {out[f'process_6s_path{label}_s']:.2f} s (6 s path): marginal "
+                  f"{out[f'process_marginal{label}_steps_per_s']:.0f} steps/s (CPU time "
+                  f"{out[f'process_1s_path{label}_cpu_s']:.2f} / "
+                  f"{out[f'process_6s_path{label}_cpu_s']:.2f} s: "
+                  f"{out[f'process_marginal{label}_cpu_steps_per_s']:.0f} steps/s)")
+        print(f"fixed cost of a case in a chunk {out['chunk_fixed_cost_s']:.3f} s")
     for r in out["scale"]["runs"]:
         runs = ", ".join(f"{t:.1f}" for t in r["runs_s"])
         print(f"{r['cases']:6d} cases ({r['store']}): {r['wall_s']:7.1f} s (median of "

@@ -29,6 +29,29 @@ def test_run_writes_a_traceable_dataset(tmp_path, capsys):
     assert float(ds.natural_frequency[0, 0]) < 20
 
 
+def test_run_gives_the_same_dataset_on_one_thread_and_on_two(tmp_path):
+    # --threads 2 reduces each block of steps on a second thread (1 s: three blocks of
+    # 2,048 instants): the same numbers
+    ds = {}
+    for threads in ("1", "2"):
+        out = tmp_path / f"case{threads}.nc"
+        assert main(["run", str(REFERENCE), "-o", str(out), "-q", "--threads", threads,
+                     "--set", "modal.n_instants=2"]) == 0
+        ds[threads] = read_dataset(out)
+    for name, values in ds["1"].data_vars.items():
+        np.testing.assert_array_equal(ds["2"][name].values, values.values, err_msg=name)
+
+
+def test_run_refuses_a_thread_count_below_one(tmp_path, capsys):
+    out = tmp_path / "case.nc"
+    proc = subprocess.run([sys.executable, "-m", "elastokin", "run", str(REFERENCE), "-o",
+                           str(out), "--threads", "0"], capture_output=True, text=True,
+                          check=False)
+    assert proc.returncode == 2
+    assert "--threads: expected a whole number of at least 1, got '0'" in proc.stderr
+    assert not out.exists()
+
+
 def test_modes_prints_a_table(capsys):
     assert main(["modes", str(REFERENCE), "--time", "0", "0.5", "-n", "3"]) == 0
     lines = capsys.readouterr().out.splitlines()

@@ -56,10 +56,12 @@ def test_compiled_trajectory_equals_the_step_by_step_path(overrides, damped, ene
     (), ("model.geometric_stiffness=true",),
     ("discretization.element=hermite3", "model.shear_deformation=true", *JOINTS)])
 @pytest.mark.parametrize("block", [1, 7, 10000])
-def test_the_path_marched_in_blocks_equals_the_whole_history_passes(overrides, block):
+@pytest.mark.parametrize("threads", [1, 2])
+def test_the_path_marched_in_blocks_equals_the_whole_history_passes(overrides, block, threads):
     # the same kernels in the same order on a sliding window of states: the same numbers as
     # integrate_trajectory + energy_balance_trajectory + stress_history on whole histories
-    # (themselves checked against the step-by-step path above), to the last bit
+    # (themselves checked against the step-by-step path above), to the last bit; with two
+    # threads the blocks are reduced on the second one, from two windows in turn
     from elastokin.solve.compiled import integrate_trajectory
     from elastokin.solve.energy_pass import energy_balance_trajectory
     from elastokin.solve.marching import march
@@ -79,7 +81,7 @@ def test_the_path_marched_in_blocks_equals_the_whole_history_passes(overrides, b
     done = []
     path = march(asm, integ.time_step, u0, v0, a0, beta=integ.beta, gamma=integ.gamma,
                  damping=damping, keep=[0, 5, n_t - 1], progress=done.append, block=block,
-                 **moduli)
+                 threads=threads, **moduli)
     for got, want in ((path.platform.displacement, whole.displacement),
                       (path.platform.velocity, whole.velocity),
                       (path.platform.acceleration, whole.acceleration)):
@@ -92,3 +94,38 @@ def test_the_path_marched_in_blocks_equals_the_whole_history_passes(overrides, b
     np.testing.assert_array_equal(path.kept_steps, [0, 5, n_t - 1])
     np.testing.assert_array_equal(path.kept_states, whole.displacement[[0, 5, n_t - 1]])
     assert done[-1] == n_t - 1 and done == sorted(done)
+
+
+@pytest.mark.parametrize("where", ["integration", "reduction"])
+def test_a_failure_in_either_thread_of_the_march_is_raised_and_stops_the_other(
+        monkeypatch, where):
+    # a singular step on the main thread, or a failing reduction on the second: the march
+    # raises that error and leaves no thread behind
+    import threading
+
+    from elastokin.errors import SingularConfigurationError
+    from elastokin.solve import marching
+
+    case, asm = _system(())
+    integ = case.integration
+    u0, v0, a0 = solver.quasi_static_start(case, asm.n_dof)
+    calls = []
+
+    def failing(original):
+        def wrapped(*args, **kwargs):
+            calls.append(1)
+            if len(calls) == 3:
+                raise SingularConfigurationError("the system matrix is not positive definite")
+            return original(*args, **kwargs)
+        return wrapped
+
+    if where == "integration":
+        monkeypatch.setattr(marching.NewmarkSteps, "run", failing(marching.NewmarkSteps.run))
+    else:
+        monkeypatch.setattr(marching, "stress_history", failing(marching.stress_history))
+    before = threading.active_count()
+    with pytest.raises(SingularConfigurationError, match="not positive definite"):
+        marching.march(asm, integ.time_step, u0, v0, a0, beta=integ.beta, gamma=integ.gamma,
+                       damping=None, E=2.1e11, G=8e10, r=0.02, block=2, threads=2)
+    assert len(calls) == 3
+    assert threading.active_count() == before

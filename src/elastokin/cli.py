@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 import time as clock
 import warnings
@@ -76,6 +77,11 @@ def _parser() -> argparse.ArgumentParser:
                          epilog=EXAMPLES["run"], formatter_class=raw)
     run.add_argument("config", help="case configuration (YAML)")
     run.add_argument("-o", "--output", required=True, help="netCDF file to write")
+    run.add_argument("--threads", type=_positive_int, default=None, metavar="N",
+                     help="threads for the case: 1 integrates and reduces (energy balance, "
+                          "stresses) in turn; 2 or more reduce on a second thread while the "
+                          "integration goes on, with identical results (default: 2 where the "
+                          "process may use two cores or more, else 1)")
 
     modes = sub.add_parser("modes", parents=[common], epilog=EXAMPLES["modes"],
                            formatter_class=raw,
@@ -93,6 +99,24 @@ def _parser() -> argparse.ArgumentParser:
                        help="VTK file (.vtu or .vtk) of the robot's mesh and its mode shapes "
                             "for ParaView (one --time instant)")
     return parser
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1, got {text!r}")
+    return value
+
+
+def _available_cores() -> int:
+    """The cores this process may run on (its affinity where the system has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:               # not on Linux
+        return os.cpu_count() or 1
 
 
 def _warn(caught) -> None:
@@ -117,7 +141,8 @@ def _run(args) -> None:
         start = clock.perf_counter()
         progress = _Progress(n_steps, enabled=logging.getLogger("elastokin").isEnabledFor(
             logging.INFO))
-        result = simulate(case, progress=progress)
+        threads = args.threads if args.threads is not None else min(2, _available_cores())
+        result = simulate(case, progress=progress, threads=threads)
     _warn(caught)
     with phase(f"{case.name}: writing {args.output}"):
         path = write_dataset(to_dataset(case, result), args.output, case.output.compression)

@@ -180,7 +180,7 @@ def link_product_along(scale, order, band, free, tip, T, M0, X):
     return Y
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def rows_by_powers(zeta, Le, indptr, indices, data, row_power, row_out, powers, out):
     """out[i, row_out[r]] += Le[i]^powers[row_power[r]] · (R ζ_i)_r over the rows r of a sparse
     R (CSR: ``indptr``, ``indices``, ``data``), for link vectors zeta (n, N) with element

@@ -203,9 +203,14 @@ def quasi_static_start(case: Case, n_dof: int, delta: float = 1e-4):
     return u[0], v0, a0
 
 
-def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseResult:
+def simulate(case: Case, progress: Callable[[int], None] | None = None, threads: int = 1
+             ) -> CaseResult:
     """Run one case: Newmark integration of the KED equations along the trajectory, stresses at
     every step, natural frequencies at ``case.modal.n_instants`` instants.
+
+    ``threads`` ≥ 2 reduces each block of steps (energy balance, stresses) on a second thread
+    while the next block is integrated (:func:`~elastokin.solve.marching.march`): the same
+    results, sooner where a second core is free.
 
     Raises
     ------
@@ -250,7 +255,7 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None) -> CaseR
     with phase(f"{case.name}: integration, energy balance, strains and stresses ({n} DOF)"):
         path = march(assembler, integ.time_step, u0, v0, a0, beta=integ.beta,
                      gamma=integ.gamma, damping=damping, keep=kept, progress=progress,
-                     **stress_parameters(case))
+                     threads=threads, **stress_parameters(case))
     history, balance, sigma = path.platform, path.balance, path.equivalent_stress
     ratio = buckling_ratio(case, path.least_axial_strain, kin.length - mech.cylinder_length)
     notes = validity_warnings(case, history.displacement, kin.length - mech.cylinder_length,

@@ -26,7 +26,7 @@ from ..fe.system import SystemAssembler
 from .newmark import NewmarkResult, Rayleigh
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def newmark_steps(first, last, U, V, A, loads, offset, length_powers, weights_of_powers, stack,
                   n_f, w, transfer, platform_mass, t, s, scale_column, order, M_band, K_band,
                   free, tip, c, c_mass, ray_a, ray_b, sh_M_band, sh_K_band, sh_root_m,

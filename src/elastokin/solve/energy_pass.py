@@ -69,7 +69,7 @@ def _two_products_two_quadratics(scale, order, band, free, tip, T, xa, xb, xp, x
     return qp, qq
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def energy_terms(U, V, A, loads, offset, k_first, k_last, terms, t, s, scale_column, order,
                  M_band, K_band, free, tip, transfer, platform_mass, ray_a, ray_b, axial, length,
                  Gr, gexp, pos, sh_M_band, sh_K_band, sh_root_m, sh_root_s, sh_plane,

@@ -10,11 +10,17 @@ of the whole-history functions, in the same order, so the results are the same t
 bit (tests/test_compiled.py). Fresh memory is slow to touch on some machines (9 ms/MB
 measured on a virtual machine); a 30,000-step path kept 123 MB of states and 41 MB of loads
 before.
+
+With two threads, a block's reductions (energy terms, stresses) and the next block's loads
+run on a second thread while the main one integrates: the compiled kernels release the GIL
+(``nogil``), and the two windows of states take turns, so a window is refilled only once its
+block is reduced.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,8 +54,8 @@ class MarchedPath:
 def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: float,
           damping: Rayleigh | None, E: float, G: float, r: float,
           formula: StressFormula = "exact", keep=(),
-          progress: Callable[[int], None] | None = None, block: int = BLOCK_INSTANTS
-          ) -> MarchedPath:
+          progress: Callable[[int], None] | None = None, block: int = BLOCK_INSTANTS,
+          threads: int = 1) -> MarchedPath:
     """Integrate the KED system of ``asm`` over every instant of its history and reduce it as
     it goes: the same results as :func:`~elastokin.solve.compiled.integrate_trajectory`,
     :func:`~elastokin.solve.energy_pass.energy_balance_trajectory` and
@@ -77,6 +83,11 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
         Called with the last instant done after each block.
     block : int
         Instants a block.
+    threads : int
+        1: every block integrated and then reduced, in turn. 2 or more: each block's
+        reductions (energy terms, stresses, kept states) run on a second thread while the
+        next block is integrated, in two windows of states that take turns. The same
+        arithmetic in the same order: the results are identical to the last bit.
 
     Raises
     ------
@@ -85,8 +96,10 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
     """
     n_t, n = asm.structure.n_instants, asm.n_dof
     steps = NewmarkSteps(asm, dt, beta, gamma, damping)
-    # the window: rows of instants origin … origin + block + 1
-    U, V, A, loads = (np.empty((block + 2, n)) for _ in range(4))
+    # a window: rows of instants origin … origin + block + 1 (U, V, A, loads)
+    windows = [tuple(np.empty((block + 2, n)) for _ in range(4))
+               for _ in range(2 if threads > 1 else 1)]
+    U, V, A, loads = windows[0]
     U[0], V[0], A[0] = u0, v0, a0
     loads[0] = asm.loads(instants=slice(0, 1))[0]
     platform = [np.empty((n_t, 6)) for _ in range(3)]
@@ -97,16 +110,9 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
     keep = np.unique(np.asarray(keep, dtype=int))
     kept = np.empty((keep.size, n))
 
-    origin, first = 0, 0
-    energy_from = reduced_from = 0           # the first instants not yet reduced
-    while True:
-        last = min(first + block, n_t - 1)
-        loads[first + 1 - origin:last + 1 - origin] = asm.loads(
-            instants=slice(first + 1, last + 1))
-        if last > first:
-            steps.run(first, last, U, V, A, loads, origin)
-        # an instant's energy terms need its neighbours: the last one waits for the next block
-        energy_to = last if last < n_t - 1 else n_t
+    def reduce(window, origin: int, energy_from: int, energy_to: int, reduced_from: int,
+               last: int) -> int:
+        U, V, A, loads = window
         add_energy_terms(asm, damping, U, V, A, loads, origin, energy_from, energy_to, terms)
         rows = slice(reduced_from - origin, last + 1 - origin)
         instants = np.arange(reduced_from, last + 1)
@@ -116,14 +122,62 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
             history[instants] = states[rows, :6]
         here = (keep >= reduced_from) & (keep <= last)
         kept[here] = U[keep[here] - origin]
-        energy_from, reduced_from = energy_to, last + 1
-        if progress is not None:
-            progress(last)
-        if last == n_t - 1:
-            break
-        # slide the window: the next block starts from `last`, whose energy needs `last − 1`
-        for states in (U, V, A, loads):
-            states[:2] = states[last - 1 - origin:last + 1 - origin]
-        origin, first = last - 1, last
+        return last
+
+    pool = ThreadPoolExecutor(max_workers=1) if threads > 1 else None
+
+    def block_loads(first: int) -> Future | np.ndarray:
+        """The loads of the block that starts from instant ``first`` (on the second thread:
+        it computes the next block's loads while this one is integrated)."""
+        instants = slice(first + 1, min(first + block, n_t - 1) + 1)
+        return asm.loads(instants=instants) if pool is None else pool.submit(
+            asm.loads, instants=instants)
+
+    pending = []                              # the blocks being reduced (at most two)
+    try:
+        origin, first, turn = 0, 0, 0
+        energy_from = reduced_from = 0           # the first instants not yet reduced
+        upcoming = block_loads(first)
+        while True:
+            window = windows[turn]
+            U, V, A, loads = window
+            last = min(first + block, n_t - 1)
+            loads[first + 1 - origin:last + 1 - origin] = (
+                upcoming if pool is None else upcoming.result())
+            if pool is not None and last < n_t - 1:
+                upcoming = block_loads(last)
+            if last > first:
+                steps.run(first, last, U, V, A, loads, origin)
+            # an instant's energy terms need its neighbours: the last one waits for the next
+            # block
+            energy_to = last if last < n_t - 1 else n_t
+            job = (window, origin, energy_from, energy_to, reduced_from, last)
+            if pool is None:
+                _done(reduce(*job), progress)
+            else:
+                pending.append(pool.submit(reduce, *job))
+            energy_from, reduced_from = energy_to, last + 1
+            if last == n_t - 1:
+                break
+            # the next block starts from `last`, whose energy needs `last − 1`: those two rows
+            # open the next window, once the block that used it last is reduced
+            turn = (turn + 1) % len(windows)
+            if len(pending) > 1:
+                _done(pending.pop(0).result(), progress)
+            for states, following in zip(window, windows[turn]):
+                following[:2] = states[last - 1 - origin:last + 1 - origin]
+            origin, first = last - 1, last
+            if pool is None:
+                upcoming = block_loads(first)
+        while pending:
+            _done(pending.pop(0).result(), progress)
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
     return MarchedPath(NewmarkResult(*platform), balance_of_terms(terms), sigma, least_axial,
                        keep, kept)
+
+
+def _done(last: int, progress: Callable[[int], None] | None) -> None:
+    if progress is not None:
+        progress(last)
