@@ -129,3 +129,25 @@ def test_a_failure_in_either_thread_of_the_march_is_raised_and_stops_the_other(
                        damping=None, E=2.1e11, G=8e10, r=0.02, block=2, threads=2)
     assert len(calls) == 3
     assert threading.active_count() == before
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_case_outside_the_workspace_is_refused_alike_on_one_thread_and_on_two(threads):
+    # the workspace check runs beside the structure on two threads: the same refusal first
+    from elastokin.errors import WorkspaceError
+
+    case = elastokin.load_case(REFERENCE, ["trajectory.duration=0.02",
+                                           "mechanism.max_length=0.95"])
+    with pytest.raises(WorkspaceError, match=r"^limb 1 at t = 0\.000 s: length .* outside"):
+        solver.simulate(case, threads=threads)
+
+
+def test_simulate_gives_the_same_result_on_one_thread_and_on_two():
+    # the modes, the rigid-body forces and the blocks' reductions beside the integration
+    case = elastokin.load_case(REFERENCE, ["trajectory.duration=0.5"])
+    one, two = solver.simulate(case, threads=1), solver.simulate(case, threads=2)
+    for name in ("displacement_error", "equivalent_stress", "natural_frequency",
+                 "actuator_force", "constraint_force", "condition_number"):
+        np.testing.assert_array_equal(getattr(two, name), getattr(one, name), err_msg=name)
+    for name in ("kinetic", "strain", "residual"):
+        np.testing.assert_array_equal(getattr(two.balance, name), getattr(one.balance, name))

@@ -32,14 +32,25 @@ def nominal_motion(case: Case, time: np.ndarray) -> trajectory.PoseHistory:
 def limb_kinematics(case: Case, poses):
     """Inverse kinematics and its workspace report (condition number history); refused outside
     the workspace (stroke, RPS plane, singularity)."""
+    kin = case_kinematics(case, poses)
+    return kin, workspace_report(case, kin)
+
+
+def case_kinematics(case: Case, poses) -> kinematics.LimbKinematics:
+    """The limbs' inverse kinematics of the case's mechanism at ``poses``, unchecked."""
     mech = case.mechanism
-    kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
-    report = limits.check_workspace(
+    return kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
+
+
+def workspace_report(case: Case, kin) -> limits.WorkspaceReport:
+    """The workspace report of limb kinematics ``kin`` of the case's mechanism; refused
+    outside the workspace (stroke, RPS plane, singularity)."""
+    mech = case.mechanism
+    return limits.check_workspace(
         kin, min_length=mech.min_length, max_length=mech.max_length,
         rps_limbs=mech.revolute_limbs, plane_tolerance=mech.plane_tolerance,
         max_condition_number=mech.max_condition_number, limb_names=mech.limb_names,
         characteristic_length=mech.wrench_length_scale)
-    return kin, report
 
 
 def check_motion(case: Case, n_instants: int = 201) -> None:

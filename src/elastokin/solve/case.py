@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
+from contextlib import nullcontext
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,7 +25,7 @@ from ..io.log import phase
 from ..model import kinematics
 from ..model.config import Case
 from ..model.materials import Material, Section
-from ..model.motion import limb_kinematics, nominal_motion
+from ..model.motion import case_kinematics, limb_kinematics, nominal_motion, workspace_report
 from ..model.spatial import cross
 from .marching import march
 from .modal import UncoupledBlocks, natural_frequencies
@@ -222,47 +224,60 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
     integ, mech = case.integration, case.mechanism
     n_steps = integ.n_steps(case.trajectory.duration)
     time = integ.time_step * np.arange(n_steps + 1)
-    with phase(f"{case.name}: kinematics and structure ({n_steps} steps)"):
-        poses = nominal_motion(case, time)
-        kin, workspace = limb_kinematics(case, poses)
-        assembler = build_assembler(case, poses, kin)
+    pool = ThreadPoolExecutor(max_workers=1) if threads > 1 else None
+    with pool or nullcontext():
+        with phase(f"{case.name}: kinematics and structure ({n_steps} steps)"):
+            poses = nominal_motion(case, time)
+            kin = case_kinematics(case, poses)
+            # the workspace check beside the structure: its refusal comes first either way
+            checked = _beside(pool, workspace_report, case, kin)
+            try:
+                assembler = build_assembler(case, poses, kin)
+            except Exception:
+                checked.result()
+                raise
+            workspace = checked.result()
 
-    n_modes = case.modal.n_modes
-    if n_modes > assembler.n_dof:
-        raise ConfigError(f"modal.n_modes: expected at most the model's {assembler.n_dof} DOF, "
-                          f"got {n_modes!r}")
-    instants = np.unique(np.round(np.linspace(0, n_steps, case.modal.n_instants)).astype(int))
-    with phase(f"{case.name}: modes at {len(instants)} instants"):
-        freq = frequencies_at(assembler, instants, n_modes, time)
+        n_modes = case.modal.n_modes
+        if n_modes > assembler.n_dof:
+            raise ConfigError(f"modal.n_modes: expected at most the model's {assembler.n_dof} "
+                              f"DOF, got {n_modes!r}")
+        if case.damping.frequencies is None:
+            f_damp = tuple(frequencies_at(assembler, [0], 2, time)[0])
+        else:
+            f_damp = case.damping.frequencies
+        a, b = rayleigh_coefficients(case.damping.ratios, f_damp)
+        damping = Rayleigh(a, b) if (a != 0 or b != 0) else None
 
-    if case.damping.frequencies is None:
-        f_damp = tuple(frequencies_at(assembler, [0], 2, time)[0])
-    else:
-        f_damp = case.damping.frequencies
-    a, b = rayleigh_coefficients(case.damping.ratios, f_damp)
-    damping = Rayleigh(a, b) if (a != 0 or b != 0) else None
-
-    n = assembler.n_dof
-    if integ.initial_state == "static":
-        u0, v0, a0 = quasi_static_start(case, n)
-    else:
-        u0, v0 = np.zeros(n), np.zeros(n)
-        a0 = initial_acceleration(assembler.step(0, damping), u0, v0)
-    kept = (centre_line_steps(n_steps + 1, case.output.centre_line_every)
-            if case.output.centre_line_every else ())
-    # the whole trajectory in compiled loops, marched in blocks of instants: loads, steps,
-    # energy terms and stresses of a block at a time (only the outputs grow with the path)
-    with phase(f"{case.name}: integration, energy balance, strains and stresses ({n} DOF)"):
-        path = march(assembler, integ.time_step, u0, v0, a0, beta=integ.beta,
-                     gamma=integ.gamma, damping=damping, keep=kept, progress=progress,
-                     threads=threads, **stress_parameters(case))
+        n = assembler.n_dof
+        if integ.initial_state == "static":
+            u0, v0, a0 = quasi_static_start(case, n)
+        else:
+            u0, v0 = np.zeros(n), np.zeros(n)
+            a0 = initial_acceleration(assembler.step(0, damping), u0, v0)
+        kept = (centre_line_steps(n_steps + 1, case.output.centre_line_every)
+                if case.output.centre_line_every else ())
+        # beside the first blocks of steps (the second thread catches up with the blocks'
+        # reductions as the path goes on): the modes and the rigid-body forces
+        instants = np.unique(np.round(np.linspace(0, n_steps, case.modal.n_instants)
+                                      ).astype(int))
+        modes = _beside(pool, frequencies_at, assembler, instants, n_modes, time)
+        rigid = _beside(pool, rigid_actuator_forces, case, poses, kin)
+        # the whole trajectory in compiled loops, marched in blocks of instants: loads, steps,
+        # energy terms and stresses of a block at a time (only the outputs grow with the path)
+        with phase(f"{case.name}: integration, energy balance, strains and stresses ({n} DOF)"):
+            path = march(assembler, integ.time_step, u0, v0, a0, beta=integ.beta,
+                         gamma=integ.gamma, damping=damping, keep=kept, progress=progress,
+                         pool=pool, **stress_parameters(case))
+        with phase(f"{case.name}: modes at {len(instants)} instants"):
+            freq = modes.result()
+        actuator, constraint = rigid.result()
     history, balance, sigma = path.platform, path.balance, path.equivalent_stress
     ratio = buckling_ratio(case, path.least_axial_strain, kin.length - mech.cylinder_length)
     notes = validity_warnings(case, history.displacement, kin.length - mech.cylinder_length,
                               ratio, time)
     for note in notes:
         warnings.warn(note, ModelValidityWarning, stacklevel=2)
-    actuator, constraint = rigid_actuator_forces(case, poses, kin)
     centre_lines = None
     if case.output.centre_line_every:
         centre_lines = centre_lines_at(case, assembler, kin, path.kept_steps, path.kept_states)
@@ -289,6 +304,19 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
         n_dof=n,
         centre_lines=centre_lines,
     )
+
+
+def _beside(pool: ThreadPoolExecutor | None, fn, *args) -> Future:
+    """``fn(*args)`` on the pool's thread, or at once (its result or its error in a finished
+    future) without a pool."""
+    if pool is not None:
+        return pool.submit(fn, *args)
+    done = Future()
+    try:
+        done.set_result(fn(*args))
+    except Exception as exc:            # noqa: BLE001 - held, as a pool's future holds it
+        done.set_exception(exc)
+    return done
 
 
 def centre_line_steps(n_t: int, every: int) -> np.ndarray:

@@ -55,7 +55,7 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
           damping: Rayleigh | None, E: float, G: float, r: float,
           formula: StressFormula = "exact", keep=(),
           progress: Callable[[int], None] | None = None, block: int = BLOCK_INSTANTS,
-          threads: int = 1) -> MarchedPath:
+          threads: int = 1, pool: ThreadPoolExecutor | None = None) -> MarchedPath:
     """Integrate the KED system of ``asm`` over every instant of its history and reduce it as
     it goes: the same results as :func:`~elastokin.solve.compiled.integrate_trajectory`,
     :func:`~elastokin.solve.energy_pass.energy_balance_trajectory` and
@@ -88,6 +88,9 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
         reductions (energy terms, stresses, kept states) run on a second thread while the
         next block is integrated, in two windows of states that take turns. The same
         arithmetic in the same order: the results are identical to the last bit.
+    pool : ThreadPoolExecutor, optional
+        The second thread, when the caller has one (of one worker: the blocks are reduced in
+        turn); then ``threads`` is not used and the pool is left running.
 
     Raises
     ------
@@ -97,8 +100,11 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
     n_t, n = asm.structure.n_instants, asm.n_dof
     steps = NewmarkSteps(asm, dt, beta, gamma, damping)
     # a window: rows of instants origin … origin + block + 1 (U, V, A, loads)
+    own_pool = pool is None and threads > 1
+    if own_pool:
+        pool = ThreadPoolExecutor(max_workers=1)
     windows = [tuple(np.empty((block + 2, n)) for _ in range(4))
-               for _ in range(2 if threads > 1 else 1)]
+               for _ in range(1 if pool is None else 2)]
     U, V, A, loads = windows[0]
     U[0], V[0], A[0] = u0, v0, a0
     loads[0] = asm.loads(instants=slice(0, 1))[0]
@@ -123,8 +129,6 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
         here = (keep >= reduced_from) & (keep <= last)
         kept[here] = U[keep[here] - origin]
         return last
-
-    pool = ThreadPoolExecutor(max_workers=1) if threads > 1 else None
 
     def block_loads(first: int) -> Future | np.ndarray:
         """The loads of the block that starts from instant ``first`` (on the second thread:
@@ -172,8 +176,13 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
         while pending:
             _done(pending.pop(0).result(), progress)
     finally:
-        if pool is not None:
-            pool.shutdown(wait=True, cancel_futures=True)
+        for job in pending:                   # after a failure: no reduction left running
+            job.cancel()
+        for job in pending:
+            if not job.cancelled():
+                job.exception()
+        if own_pool:
+            pool.shutdown(wait=True)
     return MarchedPath(NewmarkResult(*platform), balance_of_terms(terms), sigma, least_axial,
                        keep, kept)
 
