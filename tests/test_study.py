@@ -23,9 +23,11 @@ from elastokin.study.paper import PAPER_CLAIMS
 from elastokin.study.spec import (
     BASE,
     DEFAULT_CLAIM_OPTIONS,
+    FIXED_CHAPTERS,
     Sweep,
     build_study,
     load_study,
+    study_meta,
 )
 from elastokin.study.sweeps import combine_sweep
 
@@ -152,6 +154,25 @@ def test_schema_defaults_are_the_package_defaults():
     schema = yaml.safe_load((ROOT / "src" / "elastokin" / "study" / "data" / "study.schema.yaml").read_text())
     claims = schema["properties"]["claims"]["properties"]
     assert {k: v["default"] for k, v in claims.items()} == DEFAULT_CLAIM_OPTIONS
+    chapters = schema["properties"]["report"]["properties"]["chapters"]
+    assert chapters["default"] == chapters["items"]["enum"] == list(FIXED_CHAPTERS)
+
+
+@pytest.mark.parametrize("chapters, left_out", [
+    (None, []), ([], list(FIXED_CHAPTERS)), (["modes"], ["validation", "model_variants"])])
+def test_the_report_leaves_out_only_the_chapters_a_study_does_not_name(chapters, left_out):
+    config = base_config(s={"parameters": {"platform.mass": [30.0]}})
+    if chapters is not None:
+        config["report"] = {"chapters": chapters}
+    assert study_meta(build_study(config))["chapters_left_out"] == left_out
+
+
+def test_an_unknown_report_chapter_is_refused_with_its_key():
+    config = {**base_config(s={"parameters": {"platform.mass": [30.0]}}),
+              "report": {"chapters": ["validaton"]}}
+    with pytest.raises(ConfigError, match="report.chapters.0: expected one of 'validation', "
+                                          "'modes', 'model_variants', got 'validaton'"):
+        build_study(config)
 
 
 def test_source_digest_separates_the_stages():

@@ -182,3 +182,30 @@ def test_a_case_outside_the_workspace_stops_the_workflow_before_any_job(tmp_path
     assert "outside the stroke" in errors[0]
     assert not (tmp_path / "results").exists()          # nothing ran
     # (a case that fails inside its job loses no other case: tests/test_chunks.py)
+
+
+def test_a_study_without_the_fixed_chapters_runs_none_of_their_jobs(tmp_path):
+    # report.chapters: [] leaves out the validation chapter, the mode shapes and the model
+    # variants: none of their jobs run, and the report says what it leaves out
+    tiny = yaml.safe_load(TINY.read_text())
+    config = {"base_case": str(ROOT / "config" / "reference.yaml"),
+              "overrides": tiny["overrides"],
+              "sweeps": {"platform_mass": tiny["sweeps"]["platform_mass"]},
+              "report": {"chapters": []}}
+    path = tmp_path / "sweep_only.yaml"
+    path.write_text(yaml.safe_dump(config))
+    proc = snakemake(tmp_path, path)
+    log = proc.stdout + proc.stderr
+    for rule in ("validation_opensees", "validation_mesh", "modes_base", "model_variants"):
+        assert f"rule {rule}:" not in log and f"localrule {rule}:" not in log, rule
+    results = tmp_path / "results"
+    assert not (results / "validation").exists() and not (results / "modes").exists()
+    assert not (results / "tables" / "model_variants.csv").exists()
+    html = (results / "report" / "report.html").read_text()
+    assert (results / "report" / "report.pdf").is_file()
+    assert 'href="#validation"' not in html
+    assert "leaves out the validation chapter" in html
+    assert "does not check its results" in html
+    # a chapter's target can still be asked for by name
+    snakemake(tmp_path, path, "results/tables/model_variants.csv")
+    assert (results / "tables" / "model_variants.csv").is_file()

@@ -149,25 +149,38 @@ OPTIMISATION_TARGETS = (
 
 def all_targets():
     """Everything `snakemake` builds by default: every case, sweep, table, figure, the
-    validation datasets and figures (VALIDATION_TARGETS, validation.smk), the base case's
-    modes and their figure (MODES_TARGETS, modes.smk), the report."""
+    chapters of the report that need no case and that the study asks for (`report.chapters`:
+    VALIDATION_TARGETS, validation.smk; MODES_TARGETS, modes.smk; the model-variant table),
+    the report."""
     return [
         *(case_path(name) for name in STUDY.cases),
         *expand("results/sweeps/{sweep}.nc", sweep=STUDY.sweeps),
         "results/tables/indicators.csv",
         "results/tables/claims.csv",
-        "results/tables/model_variants.csv",
+        *chapter("model_variants", MODEL_VARIANTS),
         *expand(
             "results/figures/{figure}.{ext}", figure=STUDY.figures, ext=("png", "svg")
         ),
-        *VALIDATION_TARGETS,
+        *chapter("validation", *VALIDATION_TARGETS),
         *SENSITIVITY_TARGETS,
         *WORKSPACE_TARGETS,
         *OPTIMISATION_TARGETS,
-        *MODES_TARGETS,
+        *chapter("modes", *MODES_TARGETS),
         "results/report/report.html",
         "results/report/report.pdf",
     ]
+
+
+# The report's chapters that need no case (report.chapters; elastokin.study.spec.FIXED_CHAPTERS).
+# A chapter left out is neither a default target nor an input of the report; its rules stay,
+# so that its targets can still be asked for by name.
+CHAPTERS = frozenset(STUDY.report["chapters"])
+MODEL_VARIANTS = "results/tables/model_variants.csv"
+
+
+def chapter(name, *paths):
+    """``paths`` as a list where the study's report has the chapter ``name``, else []."""
+    return list(paths) if name in CHAPTERS else []
 
 
 # Job priorities. A study's longest chain is a chunk of cases -> its sweeps -> the indicator

@@ -4,7 +4,7 @@
 
 rule model_variants:
     output:
-        "results/tables/model_variants.csv",
+        MODEL_VARIANTS,
     log:
         "results/logs/model_variants.log",
     priority: FIXED_CHAPTERS_PRIORITY

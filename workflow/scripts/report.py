@@ -7,10 +7,12 @@ smk = snakemake  # noqa: F821 (injected by Snakemake)
 
 with logged(smk.log[0]):
     figures = dict(zip(smk.params.figures, smk.input.figures))
-    validation = {name: smk.input[f"validation_{name}"]
-                  for name in ("opensees", "mesh", "time_step", "balances")}
-    validation["figures"] = dict(zip(smk.params.validation_figures,
-                                     smk.input.validation_figures))
+    validation = None                 # each of these chapters: where report.chapters has it
+    if smk.input.validation_opensees:
+        validation = {name: smk.input[f"validation_{name}"][0]
+                      for name in ("opensees", "mesh", "time_step", "balances")}
+        validation["figures"] = dict(zip(smk.params.validation_figures,
+                                         smk.input.validation_figures))
     sensitivity = None
     if smk.input.sensitivity:
         sensitivity = {"dataset": smk.input.sensitivity[0],
@@ -23,9 +25,12 @@ with logged(smk.log[0]):
         optimisation = {"dataset": smk.input.optimisation[0],
                         "optimum": smk.input.optimisation[1],
                         "figure": smk.input.optimisation_figure[0]}
-    modes = {"dataset": smk.input.modes, "figure": smk.input.modes_figure}
+    modes = None
+    if smk.input.modes:
+        modes = {"dataset": smk.input.modes[0], "figure": smk.input.modes_figure[0]}
+    model_variants = smk.input.model_variants[0] if smk.input.model_variants else None
     write_report(smk.params.study, smk.input.base_case, smk.input.indicators, smk.input.claims,
                  figures, smk.output.html, smk.output.pdf, validation=validation,
                  sensitivity=sensitivity, workspace=workspace,
                  optimisation=optimisation, readings=smk.input.readings, modes=modes,
-                 model_variants=smk.input.model_variants, digests=smk.params.digests)
+                 model_variants=model_variants, digests=smk.params.digests)

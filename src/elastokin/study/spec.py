@@ -61,6 +61,10 @@ DEFAULT_CLAIM_OPTIONS = {
 }
 """Thresholds of the claim tests (the schema's defaults; see config/README.md)."""
 
+#: The report's chapters that need none of the study's cases (``report.chapters``): each runs
+#: once a study, whatever its size.
+FIXED_CHAPTERS = ("validation", "modes", "model_variants")
+
 CASE_PROPERTIES = {
     "platform_mass_kg": ("kg", "platform mass"),
     "link_radius_m": ("m", "link radius"),
@@ -273,7 +277,7 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
         raise ConfigError(f"claims: unknown key {unknown[0]!r}; expected one of: "
                           f"{', '.join(DEFAULT_CLAIM_OPTIONS)}")
     report = {"title": "Kineto-elastodynamic study of the 4-UPS-RPS parallel robot",
-              **(config.get("report") or {})}
+              "chapters": list(FIXED_CHAPTERS), **(config.get("report") or {})}
     sensitivity, sensitivity_cases = None, ()
     if config.get("sensitivity"):
         sensitivity, sensitivity_cases = _sensitivity_cases(config["sensitivity"], base_settings,
@@ -347,6 +351,7 @@ def study_meta(study: Study) -> dict:
     """What the report needs to know about the study (plain data)."""
     return {
         "title": study.report["title"],
+        "chapters_left_out": [c for c in FIXED_CHAPTERS if c not in study.report["chapters"]],
         "digest": study.digest(),
         "base_case_file": Path(study.base_case_file).name,
         "overrides": study.config.get("overrides") or {},

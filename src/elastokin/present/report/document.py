@@ -40,6 +40,11 @@ TEMPLATE = "report.html.j2"
 
 #: The stages whose source digests the report's provenance section shows.
 REPORTED_STAGES = ("solver", "study", "plotting", "report")
+#: The chapters a study may leave out (``report.chapters``), as the report names them.
+CHAPTER_TITLES = {"validation": "the validation chapter (the OpenSees cross-check, the "
+                                "convergence studies, the energy balances of the cases)",
+                  "modes": "the base case's mode shapes",
+                  "model_variants": "the model-variant table"}
 
 ASSUMPTIONS = (
     (
@@ -265,6 +270,7 @@ def build_context(meta: dict, base_case, table, claims: list[dict], figures: dic
         "base_case_file": Path(meta["base_case_file"]).name,
         "overrides": meta.get("overrides") or {},
         "n_cases": meta["n_cases"],
+        "chapters_left_out": [CHAPTER_TITLES[c] for c in meta.get("chapters_left_out", ())],
         "assumptions": ASSUMPTIONS,
         "configuration": configuration_rows(settings),
         "joints": joint_rows(settings),

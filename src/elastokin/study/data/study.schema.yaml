@@ -272,6 +272,17 @@ properties:
       title:
         type: string
         default: Kineto-elastodynamic study of the 4-UPS-RPS parallel robot
+      chapters:
+        description: >
+          the report's chapters that do not depend on the study's cases, each run once a study
+          whatever its size (about 30 s on two cores): the validation chapter (the OpenSees
+          cross-check, the convergence studies, the energy balances of the cases), the base
+          case's mode shapes and the model-variant table. A study leaves one out by not naming
+          it; its report then says so. Default: all three
+        type: array
+        uniqueItems: true
+        items: {enum: [validation, modes, model_variants]}
+        default: [validation, modes, model_variants]
       validation:
         type: object
         additionalProperties: false
