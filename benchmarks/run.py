@@ -276,17 +276,23 @@ def workspace_map_time(n_side: int = 100, n_jobs: int = 2) -> dict:
             "n_jobs": n_jobs}
 
 
-def scaling_config(n_cases: int, store: str) -> dict:
+def scaling_config(n_cases: int, store: str, chapters: list[str] | None = None) -> dict:
     """A product sweep of about ``n_cases`` cases (platform masses × link radii) on the
-    reference case, without figures."""
+    reference case, without figures; the report's chapters that need no case as
+    ``chapters`` (``report.chapters``; None: the default, all of them)."""
     n_mass = round(float(np.sqrt(n_cases)))
     n_radius = round(n_cases / n_mass)
     masses = np.round(np.linspace(26.0, 46.0, n_mass), 6).tolist()
     radii = np.round(np.linspace(0.015, 0.025, n_radius), 7).tolist()
-    return {"base_case": str(REFERENCE), "execution": {"store": store},
-            "sweeps": {"grid": {"product": {
-                "platform.mass": {"values": masses, "units": "kg", "long_name": "platform mass"},
-                "section.radius": {"values": radii, "units": "m", "long_name": "link radius"}}}}}
+    config = {"base_case": str(REFERENCE), "execution": {"store": store},
+              "sweeps": {"grid": {"product": {
+                  "platform.mass": {"values": masses, "units": "kg",
+                                    "long_name": "platform mass"},
+                  "section.radius": {"values": radii, "units": "m",
+                                     "long_name": "link radius"}}}}}
+    if chapters is not None:
+        config["report"] = {"chapters": list(chapters)}
+    return config
 
 
 def _snakemake(workdir: Path, study: Path, *extra: str) -> tuple[float, int]:
@@ -308,10 +314,12 @@ def _snakemake(workdir: Path, study: Path, *extra: str) -> tuple[float, int]:
 
 
 def scaling_studies(sizes=(10, 100, 1000), dry_sizes=(10, 100, 1000, 10000),
-                    repeat: int = 1) -> dict:
+                    repeat: int = 1, bare_below: int = 1000) -> dict:
     """Studies of 10, 100 and 1,000 cases (a product sweep; the 1,000 store indicators only),
     each ``repeat`` times from a clean results/: median wall time, time per case, largest
-    process memory; and the time of `snakemake -n` up to 10,000 cases."""
+    process memory; those of fewer than ``bare_below`` cases also without the report's
+    chapters that need no case (``report.chapters: []``, "bare"); and the time of
+    `snakemake -n` up to 10,000 cases."""
     import yaml
 
     out = {"runs": [], "dry_runs": []}
@@ -322,10 +330,12 @@ def scaling_studies(sizes=(10, 100, 1000), dry_sizes=(10, 100, 1000, 10000),
             wall, _ = _snakemake(Path(tmp) / f"dry{n}", study, "-n")
             n_cases = len(elastokin.study.spec.load_study(study).cases)
             out["dry_runs"].append({"cases": n_cases, "snakemake_n_s": wall})
-        for n in sizes:
+        variants = [(n, "all") for n in sizes] + [(n, "bare") for n in sizes if n < bare_below]
+        for n, chapters in variants:
             store = "indicators" if n >= 1000 else "full"
-            study = Path(tmp) / f"study{n}.yaml"
-            study.write_text(yaml.safe_dump(scaling_config(n, store)))
+            study = Path(tmp) / f"study{n}-{chapters}.yaml"
+            study.write_text(yaml.safe_dump(scaling_config(
+                n, store, None if chapters == "all" else [])))
             n_cases = len(elastokin.study.spec.load_study(study).cases)
             walls, peak = [], 0
             for _ in range(repeat):
@@ -334,8 +344,8 @@ def scaling_studies(sizes=(10, 100, 1000), dry_sizes=(10, 100, 1000, 10000),
                 peak = max(peak, rss)
                 shutil.rmtree(Path(tmp) / f"run{n}", ignore_errors=True)
             wall = float(np.median(walls))
-            out["runs"].append({"cases": n_cases, "store": store, "wall_s": wall,
-                                "runs_s": walls, "s_per_case": wall / n_cases,
+            out["runs"].append({"cases": n_cases, "store": store, "chapters": chapters,
+                                "wall_s": wall, "runs_s": walls, "s_per_case": wall / n_cases,
                                 "max_rss_mb": peak / 1024})
     return out
 
@@ -347,25 +357,30 @@ def scaling_figure(scale: dict, path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
-    runs = scale["runs"]
-    cases = np.array([r["cases"] for r in runs])
-    per_case = np.array([r["s_per_case"] for r in runs])
-    # the spread of the repeated runs (min to max) about the median
-    spread = np.array([[r["wall_s"] - min(r["runs_s"]), max(r["runs_s"]) - r["wall_s"]]
-                       for r in runs]).T / cases
-    ax.errorbar(cases, per_case, yerr=spread, fmt="o-", capsize=3,
-                label="whole study, snakemake --cores 2, clean (median; bars: min to max)")
+    fig, ax = plt.subplots(figsize=(6, 4.6), layout="constrained")
+    labels = {"all": "whole study, snakemake --cores 2, clean (median; bars: min to max)",
+              "bare": "the same without the chapters that need no case (report.chapters: [])"}
+    for chapters, fmt in (("all", "o-"), ("bare", "s--")):
+        runs = [r for r in scale["runs"] if r.get("chapters", "all") == chapters]
+        if not runs:
+            continue
+        cases = np.array([r["cases"] for r in runs])
+        per_case = np.array([r["s_per_case"] for r in runs])
+        # the spread of the repeated runs (min to max) about the median
+        spread = np.array([[r["wall_s"] - min(r["runs_s"]), max(r["runs_s"]) - r["wall_s"]]
+                           for r in runs]).T / cases
+        ax.errorbar(cases, per_case, yerr=spread, fmt=fmt, capsize=3, label=labels[chapters])
+        for r in runs:
+            ax.annotate(f"{r['wall_s']:.0f} s, {r['max_rss_mb']:.0f} MB",
+                        (r["cases"], r["s_per_case"]), textcoords="offset points",
+                        xytext=(5, 5 if chapters == "all" else -12), fontsize="small")
     ax.margins(x=0.15, y=0.2)
-    for r in runs:
-        ax.annotate(f"{r['wall_s']:.0f} s, {r['max_rss_mb']:.0f} MB", (r["cases"], r["s_per_case"]),
-                    textcoords="offset points", xytext=(5, 5), fontsize="small")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("number of cases (1)")
     ax.set_ylabel("wall time per case (s)")
     ax.set_title("Scaling of a study (reference case, 5,000 steps a case)")
-    ax.legend(loc="best", fontsize="small")
+    fig.legend(loc="outside lower center", fontsize="small")
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
@@ -499,7 +514,8 @@ def _print_scale(out: dict) -> None:
         print(f"fixed cost of a case in a chunk {out['chunk_fixed_cost_s']:.3f} s")
     for r in out["scale"]["runs"]:
         runs = ", ".join(f"{t:.1f}" for t in r["runs_s"])
-        print(f"{r['cases']:6d} cases ({r['store']}): {r['wall_s']:7.1f} s (median of "
+        bare = ", no fixed chapters" if r.get("chapters") == "bare" else ""
+        print(f"{r['cases']:6d} cases ({r['store']}{bare}): {r['wall_s']:7.1f} s (median of "
               f"{len(r['runs_s'])}: {runs}), {r['s_per_case']:.3f} s a case, largest process "
               f"{r['max_rss_mb']:.0f} MB")
     for r in out["scale"]["dry_runs"]:
