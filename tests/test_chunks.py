@@ -53,7 +53,8 @@ def test_a_changed_value_changes_one_chunk():
 
 
 @pytest.mark.parametrize("n_cases, size, n_chunks", [
-    (15, 16, 1), (64, 16, 4), (100, 20, 5), (1000, 64, 16), (10000, 200, 50)])
+    (15, 16, 1), (17, 16, 2), (64, 16, 4), (100, 20, 6), (101, 21, 6), (1000, 64, 16),
+    (10000, 200, 50)])
 def test_auto_chunk_size_grows_as_the_root_of_the_study(n_cases, size, n_chunks):
     # max(16, ceil(2 sqrt(n))): a chunk's start costs about five cases, a changed value
     # reruns its chunk; the numbers of the chunk_size documentation

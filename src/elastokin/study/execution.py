@@ -26,9 +26,9 @@ def auto_chunk_size(n_cases: int) -> int:
     call, the job's own start), measured at four to nine times a reference case's time t on
     two cores; and a study ends with its last chunks, so large chunks leave cores idle at
     the end. For n cases in chunks of s on c cores the wall time is about (n t + n F / s) / c
-    + s t, least at s = √(n F / (c t)): about 2 √n on two cores. 100 cases run in 5 chunks,
-    1,000 in 16 of at most 64, 10,000 in 50 of 200 (enough chunks for a cluster of as many
-    cores). A changed value reruns its chunk, which takes its other cases from the case cache
+    + s t, least at s = √(n F / (c t)): about 2 √n on two cores. :func:`chunks_of` makes
+    their number even: 100 cases run in 6 chunks, 1,000 in 16 of at most 64, 10,000 in 50 of
+    200 (enough chunks for a cluster of as many cores). A changed value reruns its chunk, which takes its other cases from the case cache
     (:func:`elastokin.pipeline.run_chunk`): one case is computed again, not the chunk.
     """
     return max(16, math.ceil(2.0 * math.sqrt(n_cases)))
@@ -37,13 +37,19 @@ def auto_chunk_size(n_cases: int) -> int:
 def chunks_of(sweeps: dict, cases, size: int | str) -> dict[str, tuple[str, ...]]:
     """The cases in chunks of at most ``size`` (``"auto"``: :func:`auto_chunk_size`): the
     cases in the order of the sweeps (each once; the base case last if no sweep has it), cut
-    into the fewest chunks of at most ``size``, of equal sizes to within one, named
-    ``cases.<k>``. A changed value changes one case in place, so it changes one chunk."""
+    into the fewest chunks of at most ``size`` (with ``"auto"``, an even number of them: two
+    cores end together), of equal sizes to within one, named ``cases.<k>``. A changed value
+    changes one case in place, so it changes one chunk."""
     ordered = list(dict.fromkeys([*(c for sweep in sweeps.values() for c in sweep.cases),
                                   *cases]))
-    if size == "auto":
+    auto = size == "auto"
+    if auto:
         size = auto_chunk_size(len(ordered))
     n_chunks = -(-len(ordered) // size)
+    if auto and n_chunks > 1:
+        # an even number of chunks: on two cores an odd one ran its last chunk alone (101
+        # cases in 5 chunks: 12 s of one idle core in a 50 s study)
+        n_chunks = min(n_chunks + n_chunks % 2, len(ordered))
     base, extra = divmod(len(ordered), n_chunks)
     chunks: dict[str, tuple[str, ...]] = {}
     start = 0

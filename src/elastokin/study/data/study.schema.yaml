@@ -102,7 +102,7 @@ properties:
         description: >
           cases computed by one job (one process: imports and compiled kernels loaded once);
           the cases of each sweep are cut into chunks of this size in the sweep's order.
-          auto: max(16, ceil(2 sqrt(n))) for a study of n cases
+          auto: max(16, ceil(2 sqrt(n))) for a study of n cases, in an even number of chunks
         oneOf:
           - {type: integer, minimum: 1}
           - {const: auto}
