@@ -8,6 +8,8 @@ compiled loop must reproduce them to round-off (``compiled_vs_step_by_step`` of
 rest, and with the model options.
 """
 
+import time
+
 import numpy as np
 import pytest
 
@@ -127,8 +129,26 @@ def test_a_failure_in_either_thread_of_the_march_is_raised_and_stops_the_other(
     with pytest.raises(SingularConfigurationError, match="not positive definite"):
         marching.march(asm, integ.time_step, u0, v0, a0, beta=integ.beta, gamma=integ.gamma,
                        damping=None, E=2.1e11, G=8e10, r=0.02, block=2, threads=2)
-    assert len(calls) == 3
+    # the integration stops at its third block; a reduction fails on the second thread and is
+    # seen by the main one at its next wait, by when the next block's reduction may have started
+    assert len(calls) == 3 if where == "integration" else len(calls) >= 3
     assert threading.active_count() == before
+    done = len(calls)
+    time.sleep(0.05)
+    assert len(calls) == done                # nothing of the march runs after it raised
+
+
+def test_the_march_refuses_a_pool_of_more_than_one_worker():
+    from concurrent.futures import ThreadPoolExecutor
+
+    from elastokin.solve import marching
+
+    _, asm = _system(())
+    with ThreadPoolExecutor(max_workers=2) as pool, pytest.raises(
+            ValueError, match="pool: expected an executor of one worker"):
+        marching.march(asm, 1e-4, np.zeros(asm.n_dof), np.zeros(asm.n_dof),
+                       np.zeros(asm.n_dof), beta=0.25, gamma=0.5, damping=None, E=2.1e11,
+                       G=8e10, r=0.02, pool=pool)
 
 
 @pytest.mark.parametrize("threads", [1, 2])

@@ -257,11 +257,13 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
             a0 = initial_acceleration(assembler.step(0, damping), u0, v0)
         kept = (centre_line_steps(n_steps + 1, case.output.centre_line_every)
                 if case.output.centre_line_every else ())
-        # beside the first blocks of steps (the second thread catches up with the blocks'
-        # reductions as the path goes on): the modes and the rigid-body forces
+        # the modes and the rigid-body forces: on the second thread, while the main one
+        # integrates the first blocks of steps (their loads then computed on the main
+        # thread, their reductions waiting for the second); without it, now
         instants = np.unique(np.round(np.linspace(0, n_steps, case.modal.n_instants)
                                       ).astype(int))
-        modes = _beside(pool, frequencies_at, assembler, instants, n_modes, time)
+        modes = _beside(pool, _in_phase, f"{case.name}: modes at {len(instants)} instants",
+                        frequencies_at, assembler, instants, n_modes, time)
         rigid = _beside(pool, rigid_actuator_forces, case, poses, kin)
         # the whole trajectory in compiled loops, marched in blocks of instants: loads, steps,
         # energy terms and stresses of a block at a time (only the outputs grow with the path)
@@ -269,8 +271,7 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
             path = march(assembler, integ.time_step, u0, v0, a0, beta=integ.beta,
                          gamma=integ.gamma, damping=damping, keep=kept, progress=progress,
                          pool=pool, **stress_parameters(case))
-        with phase(f"{case.name}: modes at {len(instants)} instants"):
-            freq = modes.result()
+        freq = modes.result()
         actuator, constraint = rigid.result()
     history, balance, sigma = path.platform, path.balance, path.equivalent_stress
     ratio = buckling_ratio(case, path.least_axial_strain, kin.length - mech.cylinder_length)
@@ -307,16 +308,19 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
 
 
 def _beside(pool: ThreadPoolExecutor | None, fn, *args) -> Future:
-    """``fn(*args)`` on the pool's thread, or at once (its result or its error in a finished
-    future) without a pool."""
+    """``fn(*args)`` on the pool's thread, or at once without a pool (its error raised here,
+    its result in a finished future)."""
     if pool is not None:
         return pool.submit(fn, *args)
     done = Future()
-    try:
-        done.set_result(fn(*args))
-    except Exception as exc:            # noqa: BLE001 - held, as a pool's future holds it
-        done.set_exception(exc)
+    done.set_result(fn(*args))
     return done
+
+
+def _in_phase(label: str, fn, *args):
+    """``fn(*args)`` logged as the phase ``label`` (:func:`elastokin.io.log.phase`)."""
+    with phase(label):
+        return fn(*args)
 
 
 def centre_line_steps(n_t: int, every: int) -> np.ndarray:

@@ -90,7 +90,9 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
         arithmetic in the same order: the results are identical to the last bit.
     pool : ThreadPoolExecutor, optional
         The second thread, when the caller has one (of one worker: the blocks are reduced in
-        turn); then ``threads`` is not used and the pool is left running.
+        turn); then ``threads`` is not used and the pool is left running. Work the caller
+        queued before the march delays the reductions, not the integration: the loads of a
+        block that the worker has not started are computed on the main thread.
 
     Raises
     ------
@@ -100,6 +102,9 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
     n_t, n = asm.structure.n_instants, asm.n_dof
     steps = NewmarkSteps(asm, dt, beta, gamma, damping)
     # a window: rows of instants origin … origin + block + 1 (U, V, A, loads)
+    if pool is not None and getattr(pool, "_max_workers", 1) != 1:
+        raise ValueError(f"pool: expected an executor of one worker (the reductions add into "
+                         f"the same rows in turn), got {pool._max_workers} workers")
     own_pool = pool is None and threads > 1
     if own_pool:
         pool = ThreadPoolExecutor(max_workers=1)
@@ -131,13 +136,24 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
         return last
 
     def block_loads(first: int) -> Future | np.ndarray:
-        """The loads of the block that starts from instant ``first`` (on the second thread:
-        it computes the next block's loads while this one is integrated)."""
+        """The loads of the block that starts from instant ``first``: at once, or (with the
+        second thread) as a job of that thread while this block is integrated."""
         instants = slice(first + 1, min(first + block, n_t - 1) + 1)
         return asm.loads(instants=instants) if pool is None else pool.submit(
             asm.loads, instants=instants)
 
+    def taken(upcoming: Future | np.ndarray, first: int) -> np.ndarray:
+        """The loads of ``upcoming``; where the second thread has not started them (it is
+        busy with other work of the caller), computed here instead. They write nothing
+        shared, so either thread may compute them."""
+        if not isinstance(upcoming, Future):
+            return upcoming
+        if upcoming.cancel():
+            return asm.loads(instants=slice(first + 1, min(first + block, n_t - 1) + 1))
+        return upcoming.result()
+
     pending = []                              # the blocks being reduced (at most two)
+    upcoming = None
     try:
         origin, first, turn = 0, 0, 0
         energy_from = reduced_from = 0           # the first instants not yet reduced
@@ -146,8 +162,8 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
             window = windows[turn]
             U, V, A, loads = window
             last = min(first + block, n_t - 1)
-            loads[first + 1 - origin:last + 1 - origin] = (
-                upcoming if pool is None else upcoming.result())
+            loads[first + 1 - origin:last + 1 - origin] = taken(upcoming, first)
+            upcoming = None
             if pool is not None and last < n_t - 1:
                 upcoming = block_loads(last)
             if last > first:
@@ -164,7 +180,8 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
             if last == n_t - 1:
                 break
             # the next block starts from `last`, whose energy needs `last − 1`: those two rows
-            # open the next window, once the block that used it last is reduced
+            # open the next window, once the block that used it last is reduced (the
+            # reductions run in turn on the one worker: they add into the same rows of terms)
             turn = (turn + 1) % len(windows)
             if len(pending) > 1:
                 _done(pending.pop(0).result(), progress)
@@ -176,9 +193,11 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
         while pending:
             _done(pending.pop(0).result(), progress)
     finally:
-        for job in pending:                   # after a failure: no reduction left running
+        # after a failure: no job of this march left running
+        jobs = [*pending, *([upcoming] if isinstance(upcoming, Future) else [])]
+        for job in jobs:
             job.cancel()
-        for job in pending:
+        for job in jobs:
             if not job.cancelled():
                 job.exception()
         if own_pool:
