@@ -243,8 +243,7 @@ def test_link_load_field_is_gravity_less_the_nominal_acceleration_at_the_nodes()
     s = l_o + (kin.length - l_o)[..., None] * link.node_fraction
     field = case.mechanism.gravity - kin.point_acceleration(s)
     expected = np.einsum("tlba,tlnb->tlna", frames, field)
-    field = asm.structure.link_load_field(link)
-    load = field[..., :n_nodes * lay.dofs_per_node]
+    load = asm.structure.link_load_field[..., :n_nodes * lay.dofs_per_node]
     load = load.reshape(*load.shape[:2], n_nodes, lay.dofs_per_node)
     np.testing.assert_allclose(load[..., lay.displacement_dofs], expected, rtol=1e-13,
                                atol=1e-13 * np.abs(expected).max())
@@ -253,7 +252,4 @@ def test_link_load_field_is_gravity_less_the_nominal_acceleration_at_the_nodes()
                                   np.broadcast_to(slope[..., None, 1], load.shape[:3]))
     np.testing.assert_array_equal(load[..., lay.index("theta_y")],
                                   np.broadcast_to(-slope[..., None, 2], load.shape[:3]))
-    assert not field[..., n_nodes * lay.dofs_per_node:].any()
-    # for some instants: those rows of the whole field
-    np.testing.assert_array_equal(asm.structure.link_load_field(link, slice(3, 7)), field[3:7])
-    np.testing.assert_array_equal(asm.structure.link_load_field(link, 5), field[5])
+    assert not asm.structure.link_load_field[..., n_nodes * lay.dofs_per_node:].any()

@@ -263,37 +263,13 @@ class StructureHistory:
     element_length: np.ndarray     # (n_t, n_l) m
     frames: np.ndarray             # (n_t, n_l, 3, 3)
     transfer: np.ndarray           # (n_t, n_l, 3, 6)
-    node_distance: np.ndarray      # (n_t, n_l, n_nodes) m, s of each node from A_m
-    load_constant: np.ndarray      # (n_t, n_l, 3) c = Fᵀ(g − L̈ e − 2 L̇ ė), m/s^2
-    load_slope: np.ndarray         # (n_t, n_l, 3) d = Fᵀ ë, 1/s^2
+    link_load_field: np.ndarray    # (n_t, n_l, N) nodal (g − a_r), local frame, m/s^2 and 1/s^2
     platform_mass: np.ndarray      # (n_t, 6, 6) M_0 = diag(m I, R I_B Rᵀ)
     platform_load: np.ndarray      # (n_t, 6) weight minus nominal inertia wrench
 
     @property
     def n_instants(self) -> int:
         return self.element_length.shape[0]
-
-    def link_load_field(self, link: LinkModel, k=slice(None)) -> np.ndarray:
-        """The nodal field (g − a_r) of the links' consistent loads at instants ``k``, (...,
-        n_l, N), local frames, m/s^2 on the displacement DOF and 1/s^2 on the angles.
-
-        In the link frame g − a(s) = c − s d at distance s from A_m, its slope d/dx = −d on the
-        angle DOF (θ_z = v′, θ_y = −w′), and zero on the joint node. Formed for the instants
-        asked for only: for every instant of a long path it would be the largest array of a
-        case (54 MB for 30,000 steps).
-        """
-        c, d, s_nodes = self.load_constant[k], self.load_slope[k], self.node_distance[k]
-        lay = elements.layout(link.kind)
-        dpn = lay.dofs_per_node
-        n_nodes = s_nodes.shape[-1]
-        field = np.zeros((*s_nodes.shape[:-1], link.n_dof))
-        load = field[..., :n_nodes * dpn]
-        load.shape = (*s_nodes.shape, dpn)     # a view of field (the joint node stays zero)
-        for axis, dof in enumerate(lay.displacement_dofs):
-            load[..., dof] = c[..., None, axis] - s_nodes * d[..., None, axis]
-        load[..., lay.index("theta_z")] = -d[..., None, 1]
-        load[..., lay.index("theta_y")] = d[..., None, 2]
-        return field
 
 
 def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistory:
@@ -316,13 +292,23 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     # a(s) = L̈ e + 2 L̇ ė + s ë (docs/model.md §2, kin.point_acceleration), so nodal values
     # and one slope describe it exactly. In the link frame g − a(s) = c − s d, with
     # c = Fᵀ(g − L̈ e − 2 L̇ ė) and d = Fᵀ ë per limb and instant: no vector per node is
-    # formed in the fixed frame, and the nodal field only for the instants a product asks
-    # for (StructureHistory.link_load_field).
+    # formed in the fixed frame.
     s_nodes = l_o + exposed[..., None] * link.node_fraction          # (n_t, n_l, n_nodes)
     c = np.einsum("tlba,tlb->tla", frames, mechanism.gravity - kin.sliding_acceleration)
     d = np.einsum("tlba,tlb->tla", frames, kin.direction_acceleration)
 
-    n_t = s_nodes.shape[0]
+    lay = elements.layout(link.kind)
+    dpn = lay.dofs_per_node
+    n_t, n_l, n_nodes = s_nodes.shape
+    link_load = np.zeros((n_t, n_l, link.n_dof))
+    load = link_load[..., :n_nodes * dpn]
+    load.shape = (n_t, n_l, n_nodes, dpn)   # a view of link_load (the joint node stays zero)
+    for axis, dof in enumerate(lay.displacement_dofs):
+        load[..., dof] = c[..., None, axis] - s_nodes * d[..., None, axis]
+    # the field's slope d/dx, −d, onto the angle DOF: θ_z = v′, θ_y = −w′
+    load[..., lay.index("theta_z")] = -d[..., None, 1]
+    load[..., lay.index("theta_y")] = d[..., None, 2]
+
     platform = mechanism.platform
     R = poses.rotation
     I_world = R @ platform.inertia @ np.swapaxes(R, -1, -2)
@@ -335,7 +321,7 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
         platform.mass * (mechanism.gravity - poses.acceleration),
         -(np.einsum("tab,tb->ta", I_world, dw) + cross(w, Iw)),
     ], axis=-1)
-    return StructureHistory(Le, frames, transfer, s_nodes, c, d, M0, Q0)
+    return StructureHistory(Le, frames, transfer, link_load, M0, Q0)
 
 
 def length_monomials(link: LinkModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

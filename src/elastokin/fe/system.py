@@ -279,7 +279,7 @@ class SystemAssembler:
         for first in range(start, stop, block):
             k = slice(first, min(first + block, stop))
             rows = slice(k.start - start, k.stop - start)
-            t, g = self.link.tiled(self._t_node[k]), self.structure.link_load_field(self.link, k)
+            t, g = self.link.tiled(self._t_node[k]), self.structure.link_load_field[k]
             F = t * self._through("M", t * g)
             for j in range(self.n_terms):
                 tj = self.term_scales(j, k)[0]
@@ -342,7 +342,7 @@ class SystemAssembler:
         """Full-link consistent loads (n_l, N) at instant k: gravity and the rigid-body inertia
         load of paper (6), F_3 = −M_e δ̈_r, in the local frames."""
         t = self.scales(k)[0] if mass_scale is None else mass_scale
-        g = self.structure.link_load_field(self.link, k)
+        g = self.structure.link_load_field[k]
         F = t * self._through("M", t * g)
         for j in range(self.n_terms if mass_scale is None else 0):
             tj = self.term_scales(j, k)[0]
