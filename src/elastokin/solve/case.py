@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import nullcontext
 from dataclasses import dataclass
 
@@ -27,7 +27,7 @@ from ..model.config import Case
 from ..model.materials import Material, Section
 from ..model.motion import case_kinematics, limb_kinematics, nominal_motion, workspace_report
 from ..model.spatial import cross
-from .marching import march
+from .marching import beside, march
 from .modal import UncoupledBlocks, natural_frequencies
 from .newmark import EnergyBalance, Rayleigh, initial_acceleration
 
@@ -230,7 +230,7 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
             poses = nominal_motion(case, time)
             kin = case_kinematics(case, poses)
             # the workspace check beside the structure: its refusal comes first either way
-            checked = _beside(pool, workspace_report, case, kin)
+            checked = beside(pool, workspace_report, case, kin)
             try:
                 assembler = build_assembler(case, poses, kin)
             except Exception:
@@ -262,9 +262,9 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
         # thread, their reductions waiting for the second); without it, now
         instants = np.unique(np.round(np.linspace(0, n_steps, case.modal.n_instants)
                                       ).astype(int))
-        modes = _beside(pool, _in_phase, f"{case.name}: modes at {len(instants)} instants",
+        modes = beside(pool, _in_phase, f"{case.name}: modes at {len(instants)} instants",
                         frequencies_at, assembler, instants, n_modes, time)
-        rigid = _beside(pool, rigid_actuator_forces, case, poses, kin)
+        rigid = beside(pool, rigid_actuator_forces, case, poses, kin)
         # the whole trajectory in compiled loops, marched in blocks of instants: loads, steps,
         # energy terms and stresses of a block at a time (only the outputs grow with the path)
         with phase(f"{case.name}: integration, energy balance, strains and stresses ({n} DOF)"):
@@ -305,16 +305,6 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
         n_dof=n,
         centre_lines=centre_lines,
     )
-
-
-def _beside(pool: ThreadPoolExecutor | None, fn, *args) -> Future:
-    """``fn(*args)`` on the pool's thread, or at once without a pool (its error raised here,
-    its result in a finished future)."""
-    if pool is not None:
-        return pool.submit(fn, *args)
-    done = Future()
-    done.set_result(fn(*args))
-    return done
 
 
 def _in_phase(label: str, fn, *args):

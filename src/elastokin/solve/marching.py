@@ -135,21 +135,21 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
         kept[here] = U[keep[here] - origin]
         return last
 
-    def block_loads(first: int) -> Future | np.ndarray:
-        """The loads of the block that starts from instant ``first``: at once, or (with the
-        second thread) as a job of that thread while this block is integrated."""
-        instants = slice(first + 1, min(first + block, n_t - 1) + 1)
-        return asm.loads(instants=instants) if pool is None else pool.submit(
-            asm.loads, instants=instants)
+    def block_instants(first: int) -> slice:
+        """The instants of the block that starts from instant ``first`` (its own excluded)."""
+        return slice(first + 1, min(first + block, n_t - 1) + 1)
 
-    def taken(upcoming: Future | np.ndarray, first: int) -> np.ndarray:
+    def block_loads(first: int) -> Future:
+        """The loads of the block that starts from instant ``first``: at once, or (with the
+        second thread) as a job of that thread while the block before is integrated."""
+        return beside(pool, asm.loads, instants=block_instants(first))
+
+    def taken(upcoming: Future, first: int) -> np.ndarray:
         """The loads of ``upcoming``; where the second thread has not started them (it is
         busy with other work of the caller), computed here instead. They write nothing
         shared, so either thread may compute them."""
-        if not isinstance(upcoming, Future):
-            return upcoming
         if upcoming.cancel():
-            return asm.loads(instants=slice(first + 1, min(first + block, n_t - 1) + 1))
+            return asm.loads(instants=block_instants(first))
         return upcoming.result()
 
     pending = []                              # the blocks being reduced (at most two)
@@ -163,19 +163,16 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
             U, V, A, loads = window
             last = min(first + block, n_t - 1)
             loads[first + 1 - origin:last + 1 - origin] = taken(upcoming, first)
-            upcoming = None
-            if pool is not None and last < n_t - 1:
-                upcoming = block_loads(last)
+            upcoming = block_loads(last) if last < n_t - 1 else None
             if last > first:
                 steps.run(first, last, U, V, A, loads, origin)
             # an instant's energy terms need its neighbours: the last one waits for the next
             # block
             energy_to = last if last < n_t - 1 else n_t
-            job = (window, origin, energy_from, energy_to, reduced_from, last)
-            if pool is None:
-                _done(reduce(*job), progress)
-            else:
-                pending.append(pool.submit(reduce, *job))
+            pending.append(beside(pool, reduce, window, origin, energy_from, energy_to,
+                                  reduced_from, last))
+            while pending and pending[0].done():         # the blocks reduced, in order
+                _done(pending.pop(0).result(), progress)
             energy_from, reduced_from = energy_to, last + 1
             if last == n_t - 1:
                 break
@@ -188,13 +185,11 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
             for states, following in zip(window, windows[turn]):
                 following[:2] = states[last - 1 - origin:last + 1 - origin]
             origin, first = last - 1, last
-            if pool is None:
-                upcoming = block_loads(first)
         while pending:
             _done(pending.pop(0).result(), progress)
     finally:
         # after a failure: no job of this march left running
-        jobs = [*pending, *([upcoming] if isinstance(upcoming, Future) else [])]
+        jobs = [*pending, *([upcoming] if upcoming is not None else [])]
         for job in jobs:
             job.cancel()
         for job in jobs:
@@ -204,6 +199,16 @@ def march(asm: SystemAssembler, dt: float, u0, v0, a0, *, beta: float, gamma: fl
             pool.shutdown(wait=True)
     return MarchedPath(NewmarkResult(*platform), balance_of_terms(terms), sigma, least_axial,
                        keep, kept)
+
+
+def beside(pool: ThreadPoolExecutor | None, fn, *args, **kwargs) -> Future:
+    """``fn(*args, **kwargs)`` on the pool's thread, or at once without a pool (its error
+    raised here, its result in a finished future)."""
+    if pool is not None:
+        return pool.submit(fn, *args, **kwargs)
+    done = Future()
+    done.set_result(fn(*args, **kwargs))
+    return done
 
 
 def _done(last: int, progress: Callable[[int], None] | None) -> None:
