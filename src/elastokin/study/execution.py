@@ -28,8 +28,9 @@ def auto_chunk_size(n_cases: int) -> int:
     the end. For n cases in chunks of s on c cores the wall time is about (n t + n F / s) / c
     + s t, least at s = √(n F / (c t)): about 2 √n on two cores. :func:`chunks_of` makes
     their number even: 100 cases run in 6 chunks, 1,000 in 16 of at most 64, 10,000 in 50 of
-    200 (enough chunks for a cluster of as many cores). A changed value reruns its chunk, which takes its other cases from the case cache
-    (:func:`elastokin.pipeline.run_chunk`): one case is computed again, not the chunk.
+    200 (enough chunks for a cluster of as many cores). A changed value reruns its chunk,
+    which takes its other cases from the case cache (:func:`elastokin.pipeline.run_chunk`):
+    one case is computed again, not the chunk.
     """
     return max(16, math.ceil(2.0 * math.sqrt(n_cases)))
 
