@@ -152,3 +152,39 @@ def test_readings_share_the_cases_they_have_in_common(tiny_config):
     t = reading_table(table, rest)
     assert list(t["sweep"]) == ["pose"] and list(t["case"]) == [BASE]
     assert list(t["value"]) == [1.0]
+
+
+def test_the_half_step_twins_keep_their_indicators_only_unless_another_sweep_needs_more(
+        tiny_config):
+    """The cases that only a reading's half-step sweeps contain store their indicators (the
+    verdicts' convergence check needs nothing else), so those sweeps read the chunks'
+    summaries; a half-step case that a sweep of histories also holds keeps its histories."""
+    config = copy.deepcopy(tiny_config)
+    dt = config["overrides"]["integration.time_step"]
+    # a study sweep of the time step: its dt / 2 case is also the half-step twin of the base
+    config["sweeps"]["time_step"] = {"description": "two time steps", "parameters": {
+        "integration.time_step": {"values": [dt, dt / 2], "units": "s",
+                                  "long_name": "time step"}}}
+    config["readings"] = {"from_rest": {"overrides": {"integration.initial_state": "rest"}}}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        study = build_study(config, TINY.parent)
+    twins = {s for r in study.readings.values() for s in r.half_step_sweeps.values()}
+    others = {c for name, sweep in study.sweeps.items() if name not in twins
+              for c in sweep.cases}
+    twin_cases = {c for name in twins for c in study.sweeps[name].cases}
+    shared = twin_cases & others
+    assert len(twins) == 8 and shared                # both readings' twins of four sweeps
+    assert set(study.time_step_check_cases) == twin_cases - others
+    for case in twin_cases - shared:
+        assert study.case_settings(case)["integration"]["time_step"] == dt / 2
+        assert study.stores_indicators_only(case)
+    assert not any(study.stores_indicators_only(c) for c in shared)
+    assert not study.stores_indicators_only(BASE)
+    assert not any(study.stores_indicators_only(c) for c in others
+                   if c not in study.sensitivity_cases)
+    for name in twins:
+        held = set(study.sweeps[name].cases)
+        assert study.sweep_of_indicators(name) == (not held <= shared)
+    for name in set(study.sweeps) - twins:
+        assert not study.sweep_of_indicators(name)
