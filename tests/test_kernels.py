@@ -391,3 +391,28 @@ def test_node_scales_are_the_element_scale_factors_of_one_node(kind):
     dpn = asm.link.dofs_per_node
     np.testing.assert_allclose(t, t_ref[..., :dpn], rtol=1e-14)
     np.testing.assert_allclose(s, s_ref[..., :dpn], rtol=1e-14)
+
+
+def test_powers_by_products_and_square_roots_are_those_of_pow_to_a_few_ulp():
+    # x^(k + 1/2) = x^k sqrt(x) and x^k by repeated squaring (elastokin.fe.structure_kernels)
+    # against the general pow of the C library (numpy's power); any other exponent is pow itself
+    from elastokin.fe.structure_kernels import monomials as fill
+
+    def monomials(x, coefficient, exponents, of_column):
+        out = np.empty((x.size, of_column.size))
+        fill(x, coefficient, exponents, of_column, out)
+        return out
+
+    x = np.random.default_rng(5).uniform(0.01, 3.0, size=200)
+    exponents = np.array([-3.0, -2.5, -1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 5.0, 7.5])
+    coefficient = np.linspace(0.5, 2.0, exponents.size)
+    got = monomials(x, coefficient, exponents, np.arange(exponents.size))
+    expected = coefficient * x[:, None] ** exponents
+    np.testing.assert_allclose(got, expected, rtol=8 * np.finfo(float).eps, atol=0)
+    other = np.array([0.3, -1.25, 2.0 / 3.0])
+    np.testing.assert_array_equal(monomials(x, np.ones(3), other, np.arange(3)),
+                                  x[:, None] ** other)
+    # a column may repeat a power (each distinct power is evaluated once)
+    plain = monomials(x, np.ones(2), exponents[:2], np.arange(2))
+    np.testing.assert_array_equal(monomials(x, np.ones(3), exponents[:2], np.array([1, 0, 1])),
+                                  plain[:, [1, 0, 1]])

@@ -249,8 +249,15 @@ def tip_transfer(frames: np.ndarray, arms: np.ndarray) -> np.ndarray:
     T_m = [Fᵀ, −Fᵀ[r_m]×], whose row a is (f_a, r_m × f_a) for the frame's axis f_a, since
     f_a · (Δθ × r_m) = (r_m × f_a) · Δθ.
     """
-    axes = np.swapaxes(frames, -1, -2)                 # row a: the link axis f_a, fixed frame
-    return np.concatenate([axes, cross(arms[..., None, :], axes)], axis=-1)
+    from .structure_kernels import tip_transfer_matrices
+
+    frames, arms = (np.asarray(a, dtype=float) for a in (frames, arms))
+    shape = np.broadcast_shapes(frames.shape[:-2], arms.shape[:-1])
+    frames = np.ascontiguousarray(np.broadcast_to(frames, (*shape, 3, 3))).reshape(-1, 1, 3, 3)
+    arms = np.ascontiguousarray(np.broadcast_to(arms, (*shape, 3))).reshape(-1, 1, 3)
+    out = np.empty((frames.shape[0], 1, 3, 6))
+    tip_transfer_matrices(frames, arms, out)
+    return out.reshape(*shape, 3, 6)
 
 
 @dataclass(frozen=True, eq=False)
@@ -282,6 +289,8 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     poses : elastokin.model.trajectory.PoseHistory
     kin : elastokin.model.kinematics.LimbKinematics
     """
+    from .structure_kernels import link_load_field
+
     l_o = mechanism.cylinder_length
     exposed = kin.length - l_o
     Le = exposed / link.n_elements
@@ -298,21 +307,17 @@ def structure_history(link: LinkModel, mechanism, poses, kin) -> StructureHistor
     d = np.einsum("tlba,tlb->tla", frames, kin.direction_acceleration)
 
     lay = elements.layout(link.kind)
-    dpn = lay.dofs_per_node
-    n_t, n_l, n_nodes = s_nodes.shape
-    link_load = np.zeros((n_t, n_l, link.n_dof))
-    load = link_load[..., :n_nodes * dpn]
-    load.shape = (n_t, n_l, n_nodes, dpn)   # a view of link_load (the joint node stays zero)
-    for axis, dof in enumerate(lay.displacement_dofs):
-        load[..., dof] = c[..., None, axis] - s_nodes * d[..., None, axis]
-    # the field's slope d/dx, −d, onto the angle DOF: θ_z = v′, θ_y = −w′
-    load[..., lay.index("theta_z")] = -d[..., None, 1]
-    load[..., lay.index("theta_y")] = d[..., None, 2]
+    # c − s d on the displacement DOF of each node, the field's slope d/dx, −d, on the angle
+    # DOF θ_z = v′, θ_y = −w′, zero elsewhere and on the joint node
+    link_load = np.zeros((*s_nodes.shape[:2], link.n_dof))
+    link_load_field(c, d, s_nodes, lay.dofs_per_node,
+                    np.asarray(lay.displacement_dofs, dtype=np.int64), lay.index("theta_z"),
+                    lay.index("theta_y"), link_load)
 
     platform = mechanism.platform
     R = poses.rotation
     I_world = R @ platform.inertia @ np.swapaxes(R, -1, -2)
-    M0 = np.zeros((n_t, 6, 6))
+    M0 = np.zeros((R.shape[0], 6, 6))
     M0[:, :3, :3] = platform.mass * np.eye(3)
     M0[:, 3:, 3:] = I_world
     w, dw = poses.angular_velocity, poses.angular_acceleration
@@ -346,11 +351,29 @@ def node_scales(link: LinkModel, element_length: np.ndarray) -> tuple[np.ndarray
     """The scale vectors t, s of :func:`elastokin.fe.elements.scale_factors` on one node's
     DOF, (..., dpn) each, at element lengths (...), m: from :func:`length_monomials`, with
     each distinct power of L_e evaluated once."""
+    from .structure_kernels import monomials
+
     dpn = link.dofs_per_node
     c_t, e_t, c_s, e_s = (a[:dpn] for a in length_monomials(link))
     exponents, of_dof = np.unique(np.concatenate([e_t, e_s]), return_inverse=True)
-    powers = element_length[..., None] ** exponents
-    return c_t * powers[..., of_dof[:dpn]], c_s * powers[..., of_dof[dpn:]]
+    Le = np.asarray(element_length, dtype=float)
+    x, of_dof = np.ascontiguousarray(Le).ravel(), of_dof.astype(np.int64)
+    t, s = np.empty((*Le.shape, dpn)), np.empty((*Le.shape, dpn))
+    monomials(x, c_t, exponents, of_dof[:dpn], t.reshape(-1, dpn))
+    monomials(x, c_s, exponents, of_dof[dpn:], s.reshape(-1, dpn))
+    return t, s
+
+
+def length_powers(element_length: np.ndarray, powers: np.ndarray) -> np.ndarray:
+    """L_e^p (..., P) at element lengths (...), m, for the exponents ``powers`` (P,)."""
+    from .structure_kernels import monomials
+
+    Le = np.asarray(element_length, dtype=float)
+    powers = np.asarray(powers, dtype=float)
+    out = np.empty((*Le.shape, powers.size))
+    monomials(np.ascontiguousarray(Le).ravel(), np.ones(powers.size), powers,
+              np.arange(powers.size), out.reshape(-1, powers.size))
+    return out
 
 
 @dataclass(frozen=True, eq=False)

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import elements, geometric
 from .arrow import ArrowMatrix, BandedArrow
-from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory, node_scales
+from .assembly import STRAIN_ORDERS, LinkModel, StructureHistory, length_powers, node_scales
 from .ked_step import KedStep
 from .recovery import recovered, rows_applied
 
@@ -103,7 +103,7 @@ class SystemAssembler:
         # vectors would be the largest arrays of a case (link.tiled spreads them out)
         self._t_node, self._s_node = node_scales(link, structure.element_length)
         # and the powers of the element length that weight the stacked reference blocks
-        self._length_powers = structure.element_length[..., None] ** self._tables.powers
+        self._length_powers = length_powers(structure.element_length, self._tables.powers)
         self._stack, self._is_mass = self._tables.stack, self._tables.is_mass
         self._is_geometric = np.zeros(self._tables.powers.size)
         self.axial_force = None
