@@ -253,11 +253,11 @@ def tip_transfer(frames: np.ndarray, arms: np.ndarray) -> np.ndarray:
 
     frames, arms = (np.asarray(a, dtype=float) for a in (frames, arms))
     shape = np.broadcast_shapes(frames.shape[:-2], arms.shape[:-1])
-    frames = np.ascontiguousarray(np.broadcast_to(frames, (*shape, 3, 3))).reshape(-1, 1, 3, 3)
-    arms = np.ascontiguousarray(np.broadcast_to(arms, (*shape, 3))).reshape(-1, 1, 3)
-    out = np.empty((frames.shape[0], 1, 3, 6))
-    tip_transfer_matrices(frames, arms, out)
-    return out.reshape(*shape, 3, 6)
+    frames = np.ascontiguousarray(np.broadcast_to(frames, (*shape, 3, 3)))
+    arms = np.ascontiguousarray(np.broadcast_to(arms, (*shape, 3)))
+    out = np.empty((*shape, 3, 6))
+    tip_transfer_matrices(frames.reshape(-1, 3, 3), arms.reshape(-1, 3), out.reshape(-1, 3, 6))
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -351,28 +351,28 @@ def node_scales(link: LinkModel, element_length: np.ndarray) -> tuple[np.ndarray
     """The scale vectors t, s of :func:`elastokin.fe.elements.scale_factors` on one node's
     DOF, (..., dpn) each, at element lengths (...), m: from :func:`length_monomials`, with
     each distinct power of L_e evaluated once."""
-    from .structure_kernels import monomials
-
     dpn = link.dofs_per_node
     c_t, e_t, c_s, e_s = (a[:dpn] for a in length_monomials(link))
     exponents, of_dof = np.unique(np.concatenate([e_t, e_s]), return_inverse=True)
-    Le = np.asarray(element_length, dtype=float)
-    x, of_dof = np.ascontiguousarray(Le).ravel(), of_dof.astype(np.int64)
-    t, s = np.empty((*Le.shape, dpn)), np.empty((*Le.shape, dpn))
-    monomials(x, c_t, exponents, of_dof[:dpn], t.reshape(-1, dpn))
-    monomials(x, c_s, exponents, of_dof[dpn:], s.reshape(-1, dpn))
-    return t, s
+    return (_monomials(element_length, c_t, exponents, of_dof[:dpn]),
+            _monomials(element_length, c_s, exponents, of_dof[dpn:]))
 
 
 def length_powers(element_length: np.ndarray, powers: np.ndarray) -> np.ndarray:
     """L_e^p (..., P) at element lengths (...), m, for the exponents ``powers`` (P,)."""
+    return _monomials(element_length, np.ones(len(powers)), powers, np.arange(len(powers)))
+
+
+def _monomials(element_length, coefficient, exponents, of_column) -> np.ndarray:
+    """coefficient[i] L_e^exponents[of_column[i]] (..., len(of_column)) at element lengths
+    (...), each distinct power once (:func:`elastokin.fe.structure_kernels.monomials`)."""
     from .structure_kernels import monomials
 
     Le = np.asarray(element_length, dtype=float)
-    powers = np.asarray(powers, dtype=float)
-    out = np.empty((*Le.shape, powers.size))
-    monomials(np.ascontiguousarray(Le).ravel(), np.ones(powers.size), powers,
-              np.arange(powers.size), out.reshape(-1, powers.size))
+    out = np.empty((*Le.shape, len(of_column)))
+    monomials(np.ascontiguousarray(Le).ravel(), np.asarray(coefficient, dtype=float),
+              np.asarray(exponents, dtype=float), np.asarray(of_column, dtype=np.int64),
+              out.reshape(-1, len(of_column)))
     return out
 
 

@@ -71,21 +71,18 @@ def monomials(x, coefficient, exponent, of_column, out):
 
 @njit(cache=True)
 def tip_transfer_matrices(frames, arms, out):
-    """out (n_t, n_l, 3, 6) = T with row a (f_a, r × f_a) for the frame axes f_a, the columns
-    of ``frames`` (n_t, n_l, 3, 3), and the arms r (n_t, n_l, 3)
-    (:func:`elastokin.fe.assembly.tip_transfer`)."""
-    n_t, n_l = frames.shape[0], frames.shape[1]
-    for k in range(n_t):
-        for m in range(n_l):
-            r0, r1, r2 = arms[k, m, 0], arms[k, m, 1], arms[k, m, 2]
-            for a in range(3):
-                f0, f1, f2 = frames[k, m, 0, a], frames[k, m, 1, a], frames[k, m, 2, a]
-                out[k, m, a, 0] = f0
-                out[k, m, a, 1] = f1
-                out[k, m, a, 2] = f2
-                out[k, m, a, 3] = r1 * f2 - r2 * f1
-                out[k, m, a, 4] = r2 * f0 - r0 * f2
-                out[k, m, a, 5] = r0 * f1 - r1 * f0
+    """out (n, 3, 6) = T with row a (f_a, r × f_a) for the frame axes f_a, the columns of
+    ``frames`` (n, 3, 3), and the arms r (n, 3) (:func:`elastokin.fe.assembly.tip_transfer`)."""
+    for k in range(frames.shape[0]):
+        r0, r1, r2 = arms[k, 0], arms[k, 1], arms[k, 2]
+        for a in range(3):
+            f0, f1, f2 = frames[k, 0, a], frames[k, 1, a], frames[k, 2, a]
+            out[k, a, 0] = f0
+            out[k, a, 1] = f1
+            out[k, a, 2] = f2
+            out[k, a, 3] = r1 * f2 - r2 * f1
+            out[k, a, 4] = r2 * f0 - r0 * f2
+            out[k, a, 5] = r0 * f1 - r1 * f0
 
 
 @njit(cache=True)

@@ -123,7 +123,7 @@ class SystemAssembler:
             raise ValueError(f"axial_force: expected shape {expected}, got {axial_force.shape}")
         geo = self.link.geometric
         self.axial_force = axial_force
-        terms = axial_force[..., None] * Le[..., None, None] ** geo.powers
+        terms = axial_force[..., None] * length_powers(Le, geo.powers)[..., None, :]
         self._length_powers = np.concatenate(
             [self._length_powers, terms.reshape(*Le.shape, -1)], axis=-1)
         self._stack = np.concatenate([self._stack, geo.stack])
@@ -146,7 +146,7 @@ class SystemAssembler:
         of_row = np.where(sht.is_mass > 0, mass[..., sht.term, sht.plane],
                           stiffness[..., sht.term, sht.plane])
         self._length_powers = np.concatenate(
-            [self._length_powers, Le[..., None] ** sht.power * of_row], axis=-1)
+            [self._length_powers, length_powers(Le, sht.power) * of_row], axis=-1)
         self._stack = np.concatenate([self._stack, sht.stack])
         self._is_mass = np.concatenate([self._is_mass, sht.is_mass])
         self._is_geometric = np.concatenate([self._is_geometric, np.zeros(sht.power.size)])

@@ -88,7 +88,6 @@ class Study:
     execution: dict = field(default_factory=lambda: dict(DEFAULT_EXECUTION))
     sensitivity: SobolSpec | None = None
     sensitivity_cases: tuple[str, ...] = ()
-    time_step_check_cases: tuple[str, ...] = ()
     workspace: dict | None = None
     optimisation: OptimisationSpec | None = None
     readings: dict[str, Reading] = field(default_factory=dict)
@@ -117,6 +116,21 @@ class Study:
         if case in self._indicator_cases:
             return True                 # there for what their indicators say: those only
         return self.execution["store"] == "indicators" and case != BASE
+
+    @functools.cached_property
+    def time_step_check_cases(self) -> tuple[str, ...]:
+        """The cases that only the half-step twins of the readings' sweeps contain (and the
+        readings' half-step base cases): they are there to check that a verdict holds at half
+        the time step, which their indicators decide, so they keep those only. A case that
+        another sweep also holds keeps what that sweep needs; the base case keeps its
+        histories."""
+        twins = {s for r in self.readings.values() for s in r.half_step_sweeps.values()}
+        kept = {c for name, sweep in self.sweeps.items() if name not in twins
+                for c in sweep.cases}
+        candidates = [c for name in sorted(twins) for c in self.sweeps[name].cases]
+        candidates += [r.half_step_base_case for r in self.readings.values()
+                       if r.half_step_base_case]
+        return tuple(dict.fromkeys(c for c in candidates if c not in kept and c != BASE))
 
     @functools.cached_property
     def _indicator_cases(self) -> frozenset[str]:
@@ -278,7 +292,6 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
         lambda name, spec, changes, reading: sweep_from_spec(name, spec, base_settings, changes,
                                                               cases, motions, reading))
     sweeps.update(reading_sweeps)
-    time_step_check_cases = _time_step_check_cases(readings, sweeps)
     claims = {**DEFAULT_CLAIM_OPTIONS, **(config.get("claims") or {})}
     unknown = sorted(set(claims) - set(DEFAULT_CLAIM_OPTIONS))
     if unknown:
@@ -302,21 +315,8 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
                  claim_options=claims, report=report, config=config,
                  base_case_file=str(base_file), execution=execution,
                  sensitivity=sensitivity, sensitivity_cases=sensitivity_cases,
-                 time_step_check_cases=time_step_check_cases, workspace=workspace,
-                 optimisation=optimisation, readings=readings,
+                 workspace=workspace, optimisation=optimisation, readings=readings,
                  chunks=chunks_of(sweeps, cases, execution["chunk_size"]))
-
-
-def _time_step_check_cases(readings: dict, sweeps: dict) -> tuple[str, ...]:
-    """The cases that only the half-step twins of the readings' sweeps contain (and the
-    readings' half-step base cases): they are there to check that a verdict holds at half the
-    time step, which their indicators decide, so they keep those only. A case that another
-    sweep also holds keeps what that sweep needs; the base case keeps its histories."""
-    twins = {s for r in readings.values() for s in r.half_step_sweeps.values()}
-    kept = {c for name, sweep in sweeps.items() if name not in twins for c in sweep.cases}
-    candidates = [c for name in sorted(twins) for c in sweeps[name].cases]
-    candidates += [r.half_step_base_case for r in readings.values() if r.half_step_base_case]
-    return tuple(dict.fromkeys(c for c in candidates if c not in kept and c != BASE))
 
 
 def _sensitivity_cases(config: dict, base_settings: dict, cases: dict, motions: set[str]):
