@@ -192,6 +192,10 @@ def chapter(name, *paths):
 # study took 83 s instead of 70 s; with the modes and the model variants among the figures,
 # the mode-shape figure and the report ran alone on one core at the end; with them beside the
 # validation, the OpenSees cross-check started last and its figure job ran alone instead.
+# The jobs that take both cores and need no case (the design optimisation and the workspace
+# map) go before everything: later, each waited for both cores to be free, so the single-core
+# jobs ahead of it ran with the other core idle (the default study: 13 s of it in 150 s).
+WHOLE_MACHINE_PRIORITY = 40
 CASES_PRIORITY = 30
 SWEEPS_PRIORITY = 20
 VALIDATION_PRIORITY = 10

@@ -11,6 +11,7 @@ if STUDY.optimisation is not None:
             chosen="results/optimisation/chosen.yaml",
         log:
             "results/logs/optimise.log",
+        priority: WHOLE_MACHINE_PRIORITY
         threads: 2
         params:
             spec=optimisation_spec_as_dict(STUDY.optimisation),

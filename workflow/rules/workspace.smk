@@ -9,6 +9,7 @@ if STUDY.workspace is not None:
             "results/workspace/map.nc",
         log:
             "results/logs/workspace_map.log",
+        priority: WHOLE_MACHINE_PRIORITY
         threads: 2
         params:
             settings=STUDY.base_settings,
