@@ -20,19 +20,23 @@ def execution_settings(spec: dict | None) -> dict:
 
 def auto_chunk_size(n_cases: int) -> int:
     """The chunk size of ``chunk_size: auto`` for a study of ``n_cases`` cases:
-    max(16, ⌈2 √n⌉).
+    max(64, ⌈2 √n⌉).
 
     A chunk pays a fixed cost F to start (a new process: imports, the compiled kernels' first
-    call, the job's own start), measured at four to nine times a reference case's time t on
-    two cores; and a study ends with its last chunks, so large chunks leave cores idle at
-    the end. For n cases in chunks of s on c cores the wall time is about (n t + n F / s) / c
-    + s t, least at s = √(n F / (c t)): about 2 √n on two cores. :func:`chunks_of` makes
-    their number even: 100 cases run in 6 chunks, 1,000 in 16 of at most 64, 10,000 in 50 of
-    200 (enough chunks for a cluster of as many cores). A changed value reruns its chunk,
-    which takes its other cases from the case cache (:func:`elastokin.pipeline.run_chunk`):
-    one case is computed again, not the chunk.
+    call, the job's own start): about 2 s on two cores, five times a reference case in a
+    chunk (0.38 s; both from the 101-case product sweep in 6 chunks, 50 core-s, and in 2,
+    42 core-s). :func:`chunks_of` makes the number of chunks even and their sizes
+    equal to within one, so on two cores the chunks end together and what large chunks cost
+    is only the spread of the cases' own times. In a chunk of 64 cases F is about a tenth of
+    its time; a changed value reruns its chunk, which takes its other cases from the case
+    cache (:func:`elastokin.pipeline.run_chunk`). Above 1,024 cases the size grows as 2 √n,
+    so 10,000 cases run in 50 chunks of 200 (``snakemake -n`` stays quick). 100 cases
+    run in 2 chunks of 50, 276 in 6 of 46, 1,000 in 16 of at most 63. Measured, the 101-case
+    product sweep's chunks took 25 s of a 53 s study in 6 chunks of 16 or 17 (the former
+    max(16, ⌈2 √n⌉)), 21 s of 48 s in 2. On a cluster with many cores, a smaller
+    ``chunk_size`` keeps more of them busy.
     """
-    return max(16, math.ceil(2.0 * math.sqrt(n_cases)))
+    return max(64, math.ceil(2.0 * math.sqrt(n_cases)))
 
 
 def chunks_of(sweeps: dict, cases, size: int | str) -> dict[str, tuple[str, ...]]:
