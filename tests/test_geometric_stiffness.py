@@ -31,9 +31,11 @@ import scipy.linalg
 import scipy.optimize
 
 import elastokin
+from elastokin.fe.arrow import lower_band
 from elastokin.fe.assembly import link_model
 from elastokin.fe.elements import BeamProperties, element_matrices, layout
 from elastokin.fe.geometric import geometric_matrix
+from elastokin.model.joints import JointStiffness
 from elastokin.solve import case as solver
 from elastokin.solve.modal import natural_frequencies
 from elastokin.solve.newmark import Rayleigh
@@ -80,6 +82,31 @@ def test_geometric_energy_of_a_field_the_element_reproduces(kind):
                 q[node * lay.dofs_per_node + lay.index(name)] = f(x)
     energy = 0.5 * q @ geometric_matrix(kind, P, L) @ q
     assert energy == pytest.approx(P * 9 * L**5 / 5, rel=1e-13)
+
+
+@pytest.mark.parametrize("kind, n", [("hermite3", 1), ("hermite3", 16), ("hermite5", 3),
+                                     ("hermite5", 64)])
+@pytest.mark.parametrize("joints", [JointStiffness(), JointStiffness(
+    clamp_translation=1e7, clamp_rotation=1e5, spherical_translation=1e8)])
+def test_geometric_tables_weighted_give_the_assembled_element_matrices(kind, n, joints):
+    # The tables hold K_G = Σ_e P_e Σ_p L_e^p G_{e,p} as rows weighted by P_e L_e^p; the same
+    # matrix assembled from the element formula (geometric_matrix, Eq. of elastokin.fe.geometric)
+    # at unequal lengths and forces, in the layout the rows use, must agree to round-off.
+    link = link_model(kind, n, PROPS, joints=joints)
+    tables, dpn, N = link.geometric, link.dofs_per_node, link.n_dof
+    rng = np.random.default_rng(n)
+    L, P = rng.uniform(0.05, 0.3, n), rng.uniform(-5e4, 5e4, n)
+    K = np.zeros((N, N))
+    for e in range(n):
+        i = slice(e * dpn, (e + 2) * dpn)
+        K[i, i] += geometric_matrix(kind, P[e], L[e])
+    f, c, w = link.free, link.tip, link.tables.w
+    expected = np.concatenate([lower_band(K[np.ix_(f, f)], w).ravel(), K[np.ix_(f, c)].ravel(),
+                               K[np.ix_(c, c)].ravel()])
+    weights = (P[:, None] * L[:, None] ** tables.powers[None, :]).ravel()
+    assert tables.stack.shape == (n * tables.powers.size, expected.size)
+    np.testing.assert_allclose(weights @ tables.stack, expected, rtol=0,
+                               atol=1e-12 * np.abs(expected).max())
 
 
 # --- the Euler column ----------------------------------------------------------------------

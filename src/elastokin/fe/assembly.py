@@ -44,6 +44,7 @@ from .elements import BeamProperties
 from .joints import joint_matrix
 from .recovery import strain_recovery
 from .shear_link import ShearTables, ShearTerms, shear_tables, shear_terms
+from .stacks import element_power_stack as _element_power_stack
 from .stacks import power_stack as _power_stack
 from .stacks import station_matrix as _station_matrix
 
@@ -474,24 +475,11 @@ def geometric_tables(link: LinkModel) -> GeometricTables:
     Gr = geometric.reference_geometric_matrix(link.kind)
     exponent = geometric.geometric_exponents(link.kind)
     dpn, n_el = link.dofs_per_node, 2 * link.dofs_per_node
-    powers = np.unique((exponent[:, None] + exponent[None, :])[Gr != 0])
-    f, c, w = link.free, link.tip, tables.w
-    rows = []
-    for e in range(link.n_elements):
-        idx = np.arange(e * dpn, e * dpn + n_el)
-        G = np.zeros((link.n_dof, link.n_dof))
-        G[np.ix_(idx, idx)] = Gr
-        X = np.zeros_like(G)
-        X[np.ix_(idx, idx)] = exponent[:, None] + exponent[None, :]
-        if half_bandwidth(G[np.ix_(f, f)]) > w:
-            raise AssertionError("the geometric stiffness is wider than the elastic band")
-        for p in powers:
-            A = np.where(X == p, G, 0.0)
-            rows.append(np.concatenate([lower_band(A[np.ix_(f, f)], w).ravel(),
-                                        A[np.ix_(f, c)].ravel(), A[np.ix_(c, c)].ravel()]))
+    powers, stack = _element_power_stack(Gr, exponent, link.n_elements, dpn, link.n_dof,
+                                         link.free, link.tip, tables.w)
     position = np.argsort(tables.order)
     element_position = np.array([position[e * dpn + np.arange(n_el)]
                                  for e in range(link.n_elements)], dtype=np.int64)
-    return GeometricTables(powers=_read_only(powers), stack=_read_only(np.array(rows)),
+    return GeometricTables(powers=_read_only(powers), stack=_read_only(stack),
                            Gr=Gr, exponent=exponent,
                            element_position=_read_only(element_position))
