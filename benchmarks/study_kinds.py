@@ -3,8 +3,9 @@ from Snakemake's log, and their core-seconds summed by kind (the sweeps of the p
 readings, the sensitivity sample, the workspace map, the optimisation, the mode shapes, the
 validation chapter, the report).
 
-A chunk of cases is counted for the kind most of its cases belong to. Core-seconds / 2 is what a
-kind adds to the wall time on two cores when the jobs keep both busy.
+A chunk of cases is shared among the kinds of its cases in proportion to their number (a chunk
+holds cases of several kinds; a case at half the time step counts as one). Core-seconds / 2 is
+what a kind adds to the wall time on two cores when the jobs keep both busy.
 
     python benchmarks/study_kinds.py [--config STUDY.yaml] [--json benchmarks/study_kinds.json]
 """
@@ -79,17 +80,19 @@ def case_kinds(study) -> dict[str, str]:
     return kinds
 
 
-def job_kind(job: dict, chunk_kinds: dict[str, str]) -> str:
+def job_kinds(job: dict, chunk_shares: dict[str, dict[str, float]]) -> dict[str, float]:
+    """The kinds of work a job did, each with its share of the job: a chunk's cases may be of
+    several kinds (shared by their number), any other job is of one."""
     rule = job["rule"]
     if rule.startswith("simulate_cases."):
-        return chunk_kinds.get("cases." + rule.split(".", 1)[1], "paper sweeps")
+        return chunk_shares.get("cases." + rule.split(".", 1)[1], {"paper sweeps": 1.0})
     if rule.startswith("validation"):
-        return "validation"
+        return {"validation": 1.0}
     if rule.startswith("sweeps_"):
-        return "paper sweeps" if rule == "sweeps_study" else "readings"
+        return {"paper sweeps" if rule == "sweeps_study" else "readings": 1.0}
     if rule.startswith("figures"):
-        return RULE_KINDS.get(rule, "paper figures")
-    return RULE_KINDS.get(rule, rule)
+        return {RULE_KINDS.get(rule, "paper figures"): 1.0}
+    return {RULE_KINDS.get(rule, rule): 1.0}
 
 
 def study_kinds(config: str | None = None) -> dict:
@@ -99,8 +102,9 @@ def study_kinds(config: str | None = None) -> dict:
         warnings.simplefilter("ignore")
         study = load_study(ROOT / (config or "config/config.yaml"))
     kinds = case_kinds(study)
-    chunk_kinds = {chunk: Counter(kinds.get(c, "paper sweeps") for c in cases).most_common(1)[0][0]
-                   for chunk, cases in study.chunks.items()}
+    chunk_shares = {chunk: {kind: n / len(cases) for kind, n in
+                            Counter(kinds.get(c, "paper sweeps") for c in cases).items()}
+                    for chunk, cases in study.chunks.items()}
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [shutil.which("snakemake") or "snakemake", "--cores", "2", "-d", tmp, "-s",
                str(ROOT / "Snakefile")]
@@ -115,9 +119,10 @@ def study_kinds(config: str | None = None) -> dict:
         log = max(Path(tmp, ".snakemake", "log").glob("*.log")).read_text()
     seconds, counts = defaultdict(float), Counter()
     for job in parse_log(log):
-        kind = job_kind(job, chunk_kinds)
-        seconds[kind] += (job["end"] - job["start"]).total_seconds() * job["threads"]
-        counts[kind] += 1
+        core_s = (job["end"] - job["start"]).total_seconds() * job["threads"]
+        for kind, share in job_kinds(job, chunk_shares).items():
+            seconds[kind] += core_s * share
+            counts[kind] += 1
     cases = Counter(kinds.values())
     return {"wall_s": wall, "n_cases": len(study.cases),
             "kinds": {k: {"core_s": seconds[k], "jobs": counts[k], "cases": cases.get(k, 0)}
