@@ -28,6 +28,10 @@
 # at the default 10 min a rule, for 2 min of work); where the queue favours short jobs, give its
 # rules less, e.g. --set-resources report:runtime=3 claims:runtime=3.
 #
+# Each chunk of cases is one job. The study's `execution.chunk_size: auto` cuts chunks for two
+# cores (up to 64 cases each: 100 cases make 2 jobs); to use more of a cluster, give the study
+# about as many chunks as the cores you can get (config/README.md, execution.chunk_size).
+#
 # The per-rule resources (runtime in minutes, mem_mb) come from the rules; these are the
 # defaults of the others. A --default-resources on the command line replaces this whole list,
 # so repeat runtime, mem_mb and cpus_per_task there:
