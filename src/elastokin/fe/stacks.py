@@ -1,6 +1,6 @@
 """The layouts shared by the link tables: a link matrix as a stack of length-power blocks (the
-link's, :func:`power_stack`, or each element's, :func:`element_power_stack`), and an element's
-recovery rows placed at a link's stress stations."""
+link's, :func:`power_stack`, or each element's, :func:`element_power_stack`), each row laid
+out by :func:`flattened`, and an element's recovery rows placed at a link's stress stations."""
 
 from __future__ import annotations
 
@@ -8,22 +8,23 @@ import numpy as np
 
 from .arrow import lower_band
 
-__all__ = ["element_power_stack", "power_stack", "station_matrix"]
+__all__ = ["element_power_stack", "flattened", "power_stack", "station_matrix"]
+
+
+def flattened(A, free, tip, w) -> np.ndarray:
+    """The row layout of the stacks: a link matrix A (n, n) as [free-free lower band
+    (n_f, w + 1), free-tip (n_f, 3), tip-tip (3, 3)], flattened (n_cols,)."""
+    return np.concatenate([lower_band(A[np.ix_(free, free)], w).ravel(),
+                           A[np.ix_(free, tip)].ravel(), A[np.ix_(tip, tip)].ravel()])
 
 
 def power_stack(A_hat, c, e, free, tip, w) -> tuple[np.ndarray, np.ndarray]:
     """(powers (P,), stack (P, n_cols)): the blocks of diag(c L^e) Â diag(c L^e) as
-    Σ_p L^p B_p, each row B_p flattened as [free-free lower band (n_f, w + 1), free-tip
-    (n_f, 3), tip-tip (3, 3)]."""
+    Σ_p L^p B_p, each row B_p laid out by :func:`flattened`."""
     exponent = e[:, None] + e[None, :]
     scaled = c[:, None] * A_hat * c[None, :]
     powers = np.unique(exponent[A_hat != 0])
-
-    def flat(A):
-        return np.concatenate([lower_band(A[np.ix_(free, free)], w).ravel(),
-                               A[np.ix_(free, tip)].ravel(), A[np.ix_(tip, tip)].ravel()])
-
-    values, exponents = flat(scaled), flat(exponent)
+    values, exponents = flattened(scaled, free, tip, w), flattened(exponent, free, tip, w)
     return powers, np.where(exponents == powers[:, None], values, 0.0)
 
 
@@ -32,23 +33,19 @@ def element_power_stack(A_hat, e, n_elements, dpn, n_dof, free, tip,
     """(powers (P,), stack (n_elements P, n_cols)): the element matrix Â (2 dpn, 2 dpn), whose
     entry (a, b) scales as L^(e_a + e_b), placed at element k (DOF k dpn … k dpn + 2 dpn - 1)
     of a link of ``n_elements`` elements and ``n_dof`` DOF, as Σ_p L_k^p G_{k,p}; row k P + p
-    is G_{k,p}
-    flattened like :func:`power_stack`. An element whose free-free block is wider than the
-    band ``w`` is refused (AssertionError).
+    is G_{k,p} laid out by :func:`flattened`. An element whose free-free block is wider than
+    the band ``w`` is refused (AssertionError).
 
     Each element's row is filled from the slots its block reaches, so the cost grows with
     the number of elements, not with its cube (a link matrix per element and power)."""
     exponent = e[:, None] + e[None, :]
     powers = np.unique(exponent[A_hat != 0])
-    n = n_dof
-    free, tip = np.arange(n)[free], np.arange(n)[tip]
-    # the link-matrix entry each slot of a flattened row holds: its flat index + 1 (0: none)
-    entry = np.arange(1.0, n * n + 1.0).reshape(n, n)
-    slot = np.concatenate([lower_band(entry[np.ix_(free, free)], w).ravel(),
-                           entry[np.ix_(free, tip)].ravel(),
-                           entry[np.ix_(tip, tip)].ravel()]).astype(np.int64) - 1
+    free, tip = np.arange(n_dof)[free], np.arange(n_dof)[tip]
+    # the link-matrix entry each slot of a row holds: its flat index + 1 (0: none)
+    entry = np.arange(1.0, n_dof * n_dof + 1.0).reshape(n_dof, n_dof)
+    slot = flattened(entry, free, tip, w).astype(np.int64) - 1
     filled = np.flatnonzero(slot >= 0)
-    row, col = np.divmod(slot[filled], n)
+    row, col = np.divmod(slot[filled], n_dof)
     power_of = np.searchsorted(powers, exponent)
     stack = np.zeros((n_elements, powers.size, slot.size))
     for k in range(n_elements):
@@ -57,7 +54,7 @@ def element_power_stack(A_hat, e, n_elements, dpn, n_dof, free, tip,
         inside[inside] = A_hat[a[inside], b[inside]] != 0
         a, b = a[inside], b[inside]
         stack[k, power_of[a, b], filled[inside]] = A_hat[a, b]
-    at_free = np.full(n, -1)
+    at_free = np.full(n_dof, -1)
     at_free[free] = np.arange(free.size)
     p = at_free[np.arange(n_elements)[:, None] * dpn + np.arange(2 * dpn)]   # (n_e, 2 dpn)
     both = (p[:, :, None] >= 0) & (p[:, None, :] >= 0) & (A_hat != 0)

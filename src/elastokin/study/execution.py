@@ -23,18 +23,16 @@ def auto_chunk_size(n_cases: int) -> int:
     max(64, ⌈2 √n⌉).
 
     A chunk pays a fixed cost F to start (a new process: imports, the compiled kernels' first
-    call, the job's own start): about 2 s on two cores, five times a reference case in a
-    chunk (0.38 s; both from the 101-case product sweep in 6 chunks, 50 core-s, and in 2,
-    42 core-s). :func:`chunks_of` makes the number of chunks even and their sizes
-    equal to within one, so on two cores the chunks end together and what large chunks cost
-    is only the spread of the cases' own times. In a chunk of 64 cases F is about a tenth of
-    its time; a changed value reruns its chunk, which takes its other cases from the case
-    cache (:func:`elastokin.pipeline.run_chunk`). Above 1,024 cases the size grows as 2 √n,
-    so 10,000 cases run in 50 chunks of 200 (``snakemake -n`` stays quick). 100 cases
-    run in 2 chunks of 50, 276 in 6 of 46, 1,000 in 16 of at most 63. Measured, the 101-case
-    product sweep's chunks took 25 s of a 53 s study in 6 chunks of 16 or 17 (the former
-    max(16, ⌈2 √n⌉)), 21 s of 48 s in 2. On a cluster with many cores, a smaller
-    ``chunk_size`` keeps more of them busy.
+    call, the job's own start). :func:`chunks_of` makes the number of chunks even and their
+    sizes equal to within one, so on two cores the chunks end together and what large chunks
+    cost is only the spread of the cases' own times. Measured on the 101-case product sweep:
+    in 6 chunks of 16 or 17 (the former max(16, ⌈2 √n⌉)) its cases took 50 core-s, 25 s of a
+    53 s study; in 2 chunks 42 core-s, 21 s of 48 s; so F ≈ 2 s, five times a case in a chunk
+    (0.38 s), about a tenth of a 64-case chunk. A changed value reruns its chunk, which takes
+    its other cases from the case cache (:func:`elastokin.pipeline.run_chunk`). Above 1,024
+    cases the size grows as 2 √n, so 10,000 cases run in 50 chunks of 200 (``snakemake -n``
+    stays quick); 100 cases run in 2 chunks of 50, 276 in 6 of 46, 1,000 in 16 of at most 63.
+    On a cluster with many cores, a smaller ``chunk_size`` keeps more of them busy.
     """
     return max(64, math.ceil(2.0 * math.sqrt(n_cases)))
 
