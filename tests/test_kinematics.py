@@ -13,6 +13,7 @@ from test_trajectory import FD_TOL, d1, d2
 
 from elastokin.errors import ConfigError, WorkspaceError
 from elastokin.model.kinematics import (
+    LAPACK_UP_TO,
     LimbKinematics,
     condition_number,
     inverse_kinematics,
@@ -264,6 +265,11 @@ def test_condition_number_along_the_whole_circle():
     kappa_m = condition_number(wrench_matrix(kin, [0], [RPS_AXIS]))
     assert kappa_m.shape == (721,)
     assert 15.6 < kappa_m.min() < kappa_m.max() < 16.8
+    # 721 matrices go to LAPACK (LAPACK_UP_TO), twice as many to the compiled rotations
+    W = wrench_matrix(kin, [0], [RPS_AXIS])
+    assert W.shape[0] <= LAPACK_UP_TO < 2 * W.shape[0]
+    np.testing.assert_allclose(condition_number(np.concatenate([W, W]))[:721], kappa_m,
+                               rtol=1e-13)
     kappa = condition_number(wrench_matrix(kin, [0], [RPS_AXIS], characteristic_length=0.25))
     assert 6.0 <= kappa.min() < kappa.max() <= 6.5
     report = check_workspace(kin, **LIMITS, characteristic_length=0.25)

@@ -5,7 +5,7 @@ against LAPACK."""
 import numpy as np
 import pytest
 
-from elastokin.model.kinematics import condition_number
+from elastokin.model.kinematics import LAPACK_UP_TO, condition_number
 from elastokin.model.singular_values import extreme_singular_values
 
 # Sylvester's Hadamard matrices: H Hᵀ = n I with entries ±1, so H / √n is orthogonal, and for
@@ -65,14 +65,36 @@ def test_random_well_conditioned_matrices_agree_with_lapack():
     np.testing.assert_allclose(extreme_singular_values(W), sigma[:, [0, -1]], rtol=1e-13)
 
 
-def test_a_zero_column_is_exactly_singular_and_a_non_finite_entry_gives_nan():
+def _stacked(W, n):
+    """W (k, r, c) repeated to a stack of n ≥ k matrices, W first."""
+    return np.concatenate([W, np.broadcast_to(W[:1], (n - W.shape[0],) + W.shape[1:])])
+
+
+# condition_number takes LAPACK's SVD for small stacks and the rotations for large ones: each
+# property below holds on both paths
+BOTH_PATHS = pytest.mark.parametrize("n", [3, LAPACK_UP_TO + 1], ids=["lapack", "rotations"])
+
+
+@BOTH_PATHS
+def test_a_zero_column_is_exactly_singular_and_a_non_finite_entry_gives_nan(n):
     W = np.tile(np.eye(6), (3, 1, 1))
     W[1, :, 2] = 0.0
     W[2, 3, 3] = np.nan
-    kappa = condition_number(W)
+    kappa = condition_number(_stacked(W, n))[:3]
     assert kappa[0] == 1.0 and kappa[1] == np.inf and np.isnan(kappa[2])
 
 
-def test_condition_number_keeps_the_leading_shape_of_the_stack():
-    W = np.broadcast_to(_orthogonal_times_diagonal(H4, [2.0, 1.0, 0.5, 0.25]), (3, 2, 4, 4))
-    np.testing.assert_allclose(condition_number(W), np.full((3, 2), 8.0), rtol=1e-14)
+@BOTH_PATHS
+def test_condition_number_of_orthogonal_times_diagonal_matrices(n):
+    # Q diag(d) has the singular values |d| (Q = H8/√8 orthogonal), so κ = max|d| / min|d|
+    rng = np.random.default_rng(6)
+    d = rng.uniform(0.1, 10.0, (n, 8))
+    W = H8 / np.sqrt(8.0) * d[:, None, :]
+    np.testing.assert_allclose(condition_number(W), d.max(axis=1) / d.min(axis=1),
+                               rtol=1e-13)
+
+
+@BOTH_PATHS
+def test_condition_number_keeps_the_leading_shape_of_the_stack(n):
+    W = np.broadcast_to(_orthogonal_times_diagonal(H4, [2.0, 1.0, 0.5, 0.25]), (n, 2, 4, 4))
+    np.testing.assert_allclose(condition_number(W), np.full((n, 2), 8.0), rtol=1e-14)

@@ -279,6 +279,16 @@ def wrench_matrix(
     return np.concatenate([limb_rows, constraint_rows], axis=1)
 
 
+#: Stacks of up to this many matrices go to LAPACK's SVD (numpy's stacked ``svd``), larger ones
+#: to the compiled Jacobi rotations. The rotations are about three times faster a matrix (the
+#: reference path's 30,001 instants: 0.03 s against 0.10 s), but loading them costs a process
+#: that has not loaded numba about 0.65 s, as long as LAPACK takes for some 200,000 matrices:
+#: the workflow's check of every motion at 201 instants, in the process that reads the
+#: Snakefile, takes 1 ms instead. Every case's path (thousands of instants) stays on the
+#: rotations.
+LAPACK_UP_TO = 1000
+
+
 def condition_number(W: ArrayLike) -> np.ndarray:
     """2-norm condition number of each matrix in a stack.
 
@@ -290,22 +300,39 @@ def condition_number(W: ArrayLike) -> np.ndarray:
     Returns
     -------
     ndarray, shape (n,)
-        Largest over smallest singular value, dimensionless; ``inf`` for an exactly rank-deficient
-        matrix, NaN for one with a non-finite entry.
+        Largest over smallest singular value, dimensionless; ``inf`` where the smallest is 0
+        (an exactly rank-deficient matrix), NaN for one with a non-finite entry.
 
     Notes
     -----
-    The singular values come from compiled one-sided Jacobi rotations
-    (:func:`elastokin.model.singular_values.extreme_singular_values`), equal to LAPACK's to
-    round-off; on the reference path's 6 × 6 matrices about eight times faster (0.06 s
-    against 0.53 s for 30,001 instants, measured; twice as fast on random matrices).
+    Stacks of more than :data:`LAPACK_UP_TO` matrices: the singular values come from compiled
+    one-sided Jacobi rotations (:func:`elastokin.model.singular_values.extreme_singular_values`),
+    which find the smallest to a few ε relative to itself. Smaller stacks: from LAPACK, whose
+    smallest singular value is accurate to ε relative to the largest, so κ to about ε κ
+    relative (1e-14 at the workspace limit κ = 100 of the reference robot). Both agree to
+    round-off on the reference path (2e-15 relative, measured).
     """
-    from .singular_values import extreme_singular_values  # compiled: imported where used
-
     W = np.asarray(W, dtype=float)
-    sigma = extreme_singular_values(np.ascontiguousarray(W.reshape((-1,) + W.shape[-2:])))
+    stack = W.reshape((-1,) + W.shape[-2:])
+    if stack.shape[0] <= LAPACK_UP_TO:
+        sigma = _extreme_singular_values_lapack(stack)
+    else:
+        from .singular_values import extreme_singular_values  # compiled: imported where used
+
+        sigma = extreme_singular_values(np.ascontiguousarray(stack))
     with np.errstate(divide="ignore", invalid="ignore"):
         return (sigma[:, 0] / sigma[:, 1]).reshape(W.shape[:-2])
+
+
+def _extreme_singular_values_lapack(W: np.ndarray) -> np.ndarray:
+    """(n, 2): the largest and the smallest singular value of each matrix of ``W`` (n, r, c)
+    by LAPACK; NaN for a matrix with a non-finite entry (which LAPACK refuses)."""
+    out = np.full((W.shape[0], 2), np.nan)
+    finite = np.isfinite(W).all(axis=(1, 2))
+    if finite.any():
+        sigma = np.linalg.svd(W[finite], compute_uv=False)
+        out[finite] = sigma[:, [0, -1]]
+    return out
 
 
 def rps_constraint_residual(
