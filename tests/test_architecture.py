@@ -5,6 +5,7 @@ The import graph is read from the source with :mod:`ast` (:mod:`elastokin.import
 bodies included, so a cycle cannot hide behind a function-level import.
 """
 
+import ast
 import importlib
 import re
 import shutil
@@ -132,6 +133,56 @@ def test_relative_absolute_and_package_imports_resolve(tmp_path):
     assert graph["elastokin.fe.arrow"] == {"elastokin", "elastokin.fe", "elastokin.fe.kernels"}
     assert graph["elastokin.fe.kernels"] == {"elastokin", "elastokin.errors"}
     assert graph["elastokin"] == {"elastokin._version"}
+
+
+def test_an_import_at_any_depth_is_found(tmp_path):
+    # an import can sit in any statement list: a def in a class, if/else, for/else, while,
+    # with, try/except/else/finally, a match case
+    root = _package(tmp_path, {
+        "__init__.py": "",
+        **{f"m{k}.py": "" for k in range(10)},
+        "deep.py": """
+            class A:
+                def f(self):
+                    if x:
+                        from . import m0
+                    else:
+                        from . import m1
+            for i in y:
+                pass
+            else:
+                from . import m2
+            while z:
+                from . import m3
+            with w:
+                try:
+                    from . import m4
+                except E:
+                    from . import m5
+                else:
+                    from . import m6
+                finally:
+                    from . import m7
+            match v:
+                case 1:
+                    from . import m8
+            async def g():
+                async with u:
+                    import elastokin.m9
+            """,
+    })
+    assert imports.import_graph(root)["elastokin.deep"] == (
+        {"elastokin"} | {f"elastokin.m{k}" for k in range(10)})
+
+
+def test_the_statement_walk_finds_the_imports_that_a_walk_of_every_node_finds():
+    # the package's own modules: ast.walk visits every node, expressions included
+    for path in imports.modules().values():
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        every = [n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
+        found = [n for n in imports.statements(tree)
+                 if isinstance(n, (ast.Import, ast.ImportFrom))]
+        assert set(map(id, found)) == set(map(id, every)), path
 
 
 # ---- what an import loads ------------------------------------------------------------------
