@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from elastokin.errors import SingularConfigurationError
-from elastokin.solve.modal import natural_frequencies
+from elastokin.solve.modal import WHOLE_SPECTRUM_UP_TO, natural_frequencies
 
 
 def spring_chain(n, k=1e3, m=2.0):
@@ -19,6 +19,13 @@ def test_frequencies_and_modes_of_a_spring_chain():
     np.testing.assert_allclose(f, w[:5] / (2 * np.pi), rtol=1e-12)
     np.testing.assert_allclose(A.T @ M @ A, np.eye(5), atol=1e-12)
     np.testing.assert_allclose(A.T @ K @ A, np.diag((2 * np.pi * f) ** 2), rtol=1e-10, atol=1e-8)
+
+
+@pytest.mark.parametrize("n", [40, WHOLE_SPECTRUM_UP_TO + 30], ids=["whole", "subset"])
+def test_frequencies_alone_of_a_spring_chain(n):
+    # without modes, small blocks take their whole spectrum, larger ones the subset
+    K, M, w = spring_chain(n)
+    np.testing.assert_allclose(natural_frequencies(K, M, 10), w[:10] / (2 * np.pi), rtol=1e-12)
 
 
 def test_lowest_frequency_keeps_its_digits_in_a_stiff_problem():

@@ -12,7 +12,8 @@ error, never a silently dropped mode.
 
 Two solvers of the same scaled, inverted pencil:
 
-* dense (LAPACK ``eigh`` on the subset of the largest μ): cubic in n, fastest for small n. The
+* dense (LAPACK ``eigh``: the whole spectrum of a small block, the subset of the largest μ
+  of a larger one, :data:`WHOLE_SPECTRUM_UP_TO`): cubic in n, fastest for small n. The
   pencil is first split into the blocks that no entry of K or M couples (the connected parts of
   its sparsity graph), each solved alone: the links' torsion does not couple to the platform
   (the spherical joint carries no torque), so the reference model's 171 DOF are one block of
@@ -151,7 +152,7 @@ class UncoupledBlocks:
 
 def _largest_mu_dense(K, M, d, n_modes, blocks, vectors=True):
     """The n_modes largest μ of (M̃ − μ K̃) y = 0, descending, and their y (None unless
-    ``vectors``); dense LAPACK (``sygvx``), the scaled copies overwritten in place.
+    ``vectors``); dense LAPACK (``sygv`` or ``sygvx``), the scaled copies overwritten in place.
 
     On one BLAS thread up to :data:`DENSE_LIMIT` DOF: a second thread makes ``eigh`` of the
     reference model's 171 DOF three times slower (measured 1.7 ms against 5.0 ms; from about
@@ -208,13 +209,26 @@ def _uncoupled_blocks(K, M) -> list[np.ndarray]:
     return [np.flatnonzero(part == largest), np.flatnonzero(part != largest)]
 
 
+#: Up to this many DOF the eigenvalues of a block, without vectors, come from its whole
+#: spectrum (LAPACK ``sygv``), above it from the subset of the largest (``sygvx``): on a small
+#: block choosing the subset costs more than the eigenvalues it skips (one BLAS thread,
+#: 10 of n: 40 DOF 0.14 ms against 0.23 ms, 131 DOF 0.97 against 1.11 ms, 250 DOF 4.4 against
+#: 4.1 ms; measured). Both give the same μ to a few ε relative.
+WHOLE_SPECTRUM_UP_TO = 170
+
+
 def _largest_mu_block(K_s, M_s, n_modes, vectors):
-    """The largest μ of the scaled pencil of one block (overwritten), LAPACK ``sygvx``."""
+    """The largest μ of the scaled pencil of one block (overwritten), LAPACK ``sygv`` or
+    ``sygvx`` (:data:`WHOLE_SPECTRUM_UP_TO`)."""
     n = K_s.shape[0]
     subset = [n - n_modes, n - 1]
     if not vectors:
-        mu = scipy.linalg.eigh(M_s, K_s, subset_by_index=subset, eigvals_only=True,
-                               overwrite_a=True, overwrite_b=True)
+        if n <= WHOLE_SPECTRUM_UP_TO:
+            mu = scipy.linalg.eigh(M_s, K_s, eigvals_only=True, driver="gv",
+                                   overwrite_a=True, overwrite_b=True)[n - n_modes:]
+        else:
+            mu = scipy.linalg.eigh(M_s, K_s, subset_by_index=subset, eigvals_only=True,
+                                   overwrite_a=True, overwrite_b=True)
         return mu[::-1], None
     mu, y = scipy.linalg.eigh(M_s, K_s, subset_by_index=subset, overwrite_a=True,
                               overwrite_b=True)
