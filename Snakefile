@@ -31,17 +31,22 @@ onstart:
     # load the solver's compiled kernels in this process first, compiling them if numba's
     # cache is cold (after an install or a change of the solver's code, about 18 s): jobs that
     # start together would otherwise each compile them (a first run of the default study took
-    # 303 s against 229 s)
-    from elastokin.solve.run import compile_kernels
-    from elastokin.study.lowpass import load_kernel
+    # 303 s against 229 s). Once they are cached for this solver and base case, the marker
+    # spares later runs the load (1.3 s before the first job)
+    marker = provenance.kernels_warm_marker(SOURCE["solver"], STUDY.base_settings)
+    if marker is None or not marker.exists():
+        from elastokin.solve.run import compile_kernels
+        from elastokin.study.lowpass import load_kernel
 
-    seconds, _ = compile_kernels(STUDY.base_settings)
-    load_kernel()
-    if seconds > 5:
-        print(
-            f"elastokin: solver kernels compiled in {seconds:.0f} s",
-            file=sys.stderr,
-        )
+        seconds, _ = compile_kernels(STUDY.base_settings)
+        load_kernel()
+        if marker is not None:
+            provenance.mark_kernels_warm(marker)
+        if seconds > 5:
+            print(
+                f"elastokin: solver kernels compiled in {seconds:.0f} s",
+                file=sys.stderr,
+            )
 
 
 rule all:

@@ -184,6 +184,32 @@ def test_compiling_the_kernels_first_skips_what_a_base_case_cannot_shorten():
     assert len(notes) == 2 and all("move_duration" in n for n in notes)
 
 
+def test_the_warm_kernels_marker_follows_the_solver_the_base_case_and_the_cache(
+        tmp_path, monkeypatch):
+    # the onstart's load of the kernels is skipped where this marker exists: it must change
+    # with the solver's code and the base case, live with numba's cache, and a new solver's
+    # marker replaces the old one's
+    from elastokin import provenance
+
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))
+    solver, settings = "ab" * 32, {"section": {"radius": 0.02}}
+    marker = provenance.kernels_warm_marker(solver, settings)
+    assert marker.parent == tmp_path / "numba" and not marker.exists()
+    assert provenance.kernels_warm_marker(solver, {"section": {"radius": 0.03}}) != marker
+    assert provenance.kernels_warm_marker(solver, settings) == marker
+    other_case = provenance.kernels_warm_marker(solver, {"section": {"radius": 0.03}})
+    new_solver = provenance.kernels_warm_marker("cd" * 32, settings)
+    assert new_solver != marker
+    provenance.mark_kernels_warm(marker)
+    provenance.mark_kernels_warm(other_case)
+    assert marker.exists() and other_case.exists()     # two base cases of one solver
+    provenance.mark_kernels_warm(new_solver)
+    assert new_solver.exists() and not marker.exists() and not other_case.exists()
+    # a cache folder that cannot be written keeps no marker: the kernels load every time
+    monkeypatch.setattr(provenance.os, "access", lambda *args: False)
+    assert provenance.kernels_warm_marker(solver, settings) is None
+
+
 def test_a_sweep_of_indicators_reads_only_what_its_indicators_need(chunk):
     # the indicators of a case from the variables indicator_sources names equal those of the
     # whole dataset (case_indicators of the full file: the definition)

@@ -11,6 +11,8 @@ in ``model/``, ``fe/`` or ``solve/`` reruns the cases.
 from __future__ import annotations
 
 import hashlib
+import json
+import os
 import sys
 from importlib import metadata
 from pathlib import Path
@@ -105,6 +107,50 @@ def source_digest(part: str = "solver", root: Path = imports.ROOT) -> str:
     the code reruns the results it made, and only those.
     """
     return source_digests([part], root)[part]
+
+
+_WARM_PREFIX = "elastokin-kernels-"
+
+
+def kernels_warm_marker(solver_digest: str, settings: dict) -> Path | None:
+    """The empty file that says the solver's compiled kernels are in numba's cache for cases
+    like ``settings`` (plain data: a case's settings), as the solver of ``solver_digest``
+    compiled them under this Python and numba; None where it cannot be kept.
+
+    The workflow loads every kernel once before its jobs start, so that jobs starting together
+    do not each compile them (about 18 s on a cold cache); that costs 1.3 s even when the
+    cache is warm. The marker lets it skip the load: it lives with numba's cache
+    (``NUMBA_CACHE_DIR``, else the package's own ``__pycache__``), so clearing that clears it
+    too, and it is named by the digests, so a change of the solver's code or of the base case
+    asks for the load again. A stale marker (a cache cleared elsewhere) only makes the first
+    jobs compile for themselves. None where that folder cannot be written (a read-only
+    install without ``NUMBA_CACHE_DIR``): the kernels are then loaded every time.
+    """
+    folder = Path(os.environ.get("NUMBA_CACHE_DIR") or imports.ROOT / "__pycache__")
+    if not os.access(folder if folder.is_dir() else folder.parent, os.W_OK):
+        return None
+    try:
+        numba = metadata.version("numba")
+    except metadata.PackageNotFoundError:
+        numba = "none"
+    case = hashlib.sha256(json.dumps(settings, sort_keys=True, default=str).encode())
+    tools = f"py{sys.version_info[0]}{sys.version_info[1]}-numba{numba}"
+    return folder / f"{_WARM_PREFIX}{solver_digest[:16]}-{case.hexdigest()[:16]}-{tools}"
+
+
+def mark_kernels_warm(marker: Path) -> None:
+    """Create ``marker`` (:func:`kernels_warm_marker`) and remove the markers of other solver
+    code, which no cache holds any longer; a folder that refuses the file is left as it is
+    (the kernels are then loaded again next time)."""
+    solver = marker.name[len(_WARM_PREFIX):].split("-")[0]
+    try:
+        marker.parent.mkdir(parents=True, exist_ok=True)
+        for old in marker.parent.glob(f"{_WARM_PREFIX}*"):
+            if not old.name.startswith(f"{_WARM_PREFIX}{solver}-"):
+                old.unlink(missing_ok=True)
+        marker.touch()
+    except OSError:
+        pass
 
 
 def versions() -> dict[str, str]:
