@@ -264,6 +264,28 @@ def test_the_digests_of_the_stages_differ_and_are_stable():
     assert provenance.source_digest("plotting", PACKAGE) == digests["plotting"]
 
 
+def test_the_kept_import_graph_is_the_graph_and_follows_every_change(tmp_path, monkeypatch):
+    root = _package(tmp_path, {"__init__.py": "", "a.py": "from . import b\n", "b.py": ""})
+    cache = root / "__pycache__" / provenance.GRAPH_CACHE
+    assert provenance.kept_import_graph(root) == imports.import_graph(root)
+    assert cache.is_file()
+    # unchanged source: the graph comes from the cache, no module is read again
+    real = imports.imports_of
+    monkeypatch.setattr(imports, "imports_of", lambda *a: pytest.fail("read again"))
+    assert provenance.kept_import_graph(root)["elastokin.a"] == {"elastokin", "elastokin.b"}
+    monkeypatch.setattr(imports, "imports_of", real)
+    # a changed, an added module: read again
+    (root / "a.py").write_text("")
+    assert provenance.kept_import_graph(root)["elastokin.a"] == set()
+    (root / "c.py").write_text("from .b import x\n")
+    assert provenance.kept_import_graph(root)["elastokin.c"] == {"elastokin", "elastokin.b"}
+    # a damaged cache is no cache
+    cache.write_text("{not json")
+    assert provenance.kept_import_graph(root) == imports.import_graph(root)
+    # the package's own: its digests read the same graph as the uncached one
+    assert provenance.kept_import_graph() == imports.import_graph()
+
+
 # ---- every reference points to something that ships ----------------------------------------
 
 _DOTTED = re.compile(r"\belastokin(?:\.[A-Za-z_][A-Za-z0-9_]*)+")

@@ -82,8 +82,8 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
     written once every case is done.
 
     ``solver_digest`` is the solver's :func:`~elastokin.provenance.source_digest` for the
-    cache keys, when the caller has it (the workflow does: computing it reads the package's
-    import graph, about a second); else it is computed here.
+    cache keys, when the caller has it (the workflow does, so that the chunk's keys are the
+    digest its rule was run for); else it is computed here.
     """
     import time
 

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from . import imports
 from ._version import __version__
+from .io.atomic import atomic_write
 
 STAGES = {
     "solver": ("model", "fe", "solve"),
@@ -49,7 +50,41 @@ def _source_tree(root: Path) -> tuple[dict[str, set[str]], dict[str, Path], dict
     modules by name, and its data files with the package folder each belongs to."""
     data = {path: _package_dir(path, root) for path in root.rglob("*")
             if path.is_file() and path.suffix in DATA_SUFFIXES and "__pycache__" not in path.parts}
-    return imports.import_graph(root), imports.modules(root), data
+    known = imports.modules(root)
+    return kept_import_graph(root, known), known, data
+
+
+GRAPH_CACHE = "elastokin-import-graph.json"
+"""The file in the package's ``__pycache__`` that keeps its import graph (:func:`kept_import_graph`)."""
+
+
+def kept_import_graph(root: Path = imports.ROOT, known: dict[str, Path] | None = None
+                      ) -> dict[str, set[str]]:
+    """:func:`elastokin.imports.import_graph` of the package at ``root``, kept in its
+    ``__pycache__`` (:data:`GRAPH_CACHE`) under a digest of every module's name and source:
+    reading the modules' syntax trees takes 0.3 s, and the workflow asks for the digests each
+    time it starts, and each job on a cluster. A changed, added or removed module changes the
+    digest, so the graph is read from the source again; an unreadable or unwritable cache is
+    the same as none."""
+    root = Path(root)
+    known = imports.modules(root) if known is None else known
+    h = hashlib.sha256()
+    for name, path in known.items():
+        h.update(name.encode() + b"\0" + path.read_bytes() + b"\0")
+    key, cache = h.hexdigest(), root / "__pycache__" / GRAPH_CACHE
+    try:
+        kept = json.loads(cache.read_text(encoding="utf-8"))
+        if kept["key"] == key:
+            return {name: set(deps) for name, deps in kept["graph"].items()}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        pass
+    graph = {name: imports.imports_of(name, known) for name in known}
+    text = json.dumps({"key": key, "graph": {n: sorted(d) for n, d in graph.items()}})
+    try:
+        atomic_write(cache, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+    except OSError:
+        pass
+    return graph
 
 
 def _stage_files(part: str, root: Path, tree) -> list[Path]:
@@ -85,8 +120,8 @@ def source_files(part: str = "solver", root: Path = imports.ROOT) -> list[Path]:
 
 def source_digests(parts=tuple(STAGES), root: Path = imports.ROOT) -> dict[str, str]:
     """:func:`source_digest` of each stage of ``parts`` (default: all), from one reading of
-    the package's import graph (reading it takes about a second, and the workflow asks for
-    every stage each time it starts)."""
+    the package's import graph (:func:`kept_import_graph`; the workflow asks for every stage
+    each time it starts)."""
     parts, root = _checked(parts), Path(root)
     tree = _source_tree(root)
     out = {}

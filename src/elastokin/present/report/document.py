@@ -358,7 +358,7 @@ def write_report(meta: dict, base_case, table, claims, figures: dict, html_path,
     digests
         ``{stage: source digest}`` of at least :data:`REPORTED_STAGES`
         (:func:`~elastokin.provenance.source_digests`), when the caller has them (the
-        workflow does: reading the package's import graph takes about a second); else read
+        workflow does, so that the report shows the digests its jobs ran with); else read
         here.
     """
     if isinstance(claims, (str, os.PathLike)):
