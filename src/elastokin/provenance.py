@@ -174,9 +174,10 @@ def kernels_warm_marker(solver_digest: str, settings: dict) -> Path | None:
 
 
 def mark_kernels_warm(marker: Path) -> None:
-    """Create ``marker`` (:func:`kernels_warm_marker`) and remove the markers of other solver
-    code, which no cache holds any longer; a folder that refuses the file is left as it is
-    (the kernels are then loaded again next time)."""
+    """Create ``marker`` (:func:`kernels_warm_marker`) and remove the markers of other
+    versions of the solver's code, left by earlier edits (only a return to that exact code
+    would match one again, and it then loads the kernels once more); a folder that refuses the
+    file is left as it is (the kernels are then loaded again next time)."""
     solver = marker.name[len(_WARM_PREFIX):].split("-")[0]
     try:
         marker.parent.mkdir(parents=True, exist_ok=True)
