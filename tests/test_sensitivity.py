@@ -49,6 +49,33 @@ def indices():
     return spec, run_sensitivity(spec, ishigami)
 
 
+def test_a_kept_sample_is_the_sample_and_follows_what_makes_it(tmp_path, monkeypatch):
+    # the workflow keeps the sample between its starts: it must be SALib's, bit for bit, read
+    # back without SALib, and drawn anew for another spec or from a damaged file
+    import dataclasses
+
+    import SALib.sample.sobol
+
+    from elastokin.study.sensitivity import sample
+
+    spec = SobolSpec(parameters=tuple(
+        SobolParameter(key=f"k.{n}", name=n, low=-1.0, high=2.0) for n in ("a", "b", "c")),
+        base_samples=64, outputs=("ishigami",))
+    drawn = sample(spec)
+    np.testing.assert_array_equal(sample(spec, tmp_path), drawn)
+    assert len(list(tmp_path.glob("sobol-*.npy"))) == 1
+    with monkeypatch.context() as m:
+        m.setattr(SALib.sample.sobol, "sample", lambda *a, **k: pytest.fail("drawn again"))
+        np.testing.assert_array_equal(sample(spec, tmp_path), drawn)
+    for other in (dataclasses.replace(spec, seed=spec.seed + 1),
+                  dataclasses.replace(spec, base_samples=128)):
+        np.testing.assert_array_equal(sample(other, tmp_path), sample(other))
+    assert len(list(tmp_path.glob("sobol-*.npy"))) == 3
+    for path in tmp_path.glob("sobol-*.npy"):
+        path.write_bytes(b"not an array")
+    np.testing.assert_array_equal(sample(spec, tmp_path), drawn)
+
+
 def test_ishigami_indices_match_the_closed_form(indices):
     _, ds = indices
     last = ds.isel(base_samples=-1).sel(output="ishigami")

@@ -53,8 +53,11 @@ compileall.compile_dir(Path(elastokin.__file__).parent, quiet=2)
 # The study, validated against the package's schema (elastokin/study/data/study.schema.yaml)
 # with every case built and its motion checked against the workspace: a bad value stops the
 # workflow here, with one line, before any job runs.
+# The sensitivity study's sample is kept in SAMPLE_CACHE: drawing it imports SALib's sampler
+# (and scipy.stats), about 1 s at every start of the workflow and of every cluster job.
+SAMPLE_CACHE = "results/.cache/sensitivity"
 try:
-    STUDY = ek.build_study(*study_configuration())
+    STUDY = ek.build_study(*study_configuration(), sample_cache=SAMPLE_CACHE)
 except ElastokinError as exc:
     sys.exit(f"elastokin: error: {exc}")
 # the source digest of each stage: a change to the code of a stage reruns what it made

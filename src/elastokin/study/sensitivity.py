@@ -21,13 +21,18 @@ over an arbitrary numbering of them would depend on the numbering. Sweep the mat
 
 from __future__ import annotations
 
+import hashlib
+import json
 from collections.abc import Callable
 from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from ..errors import ConfigError
+from ..io.atomic import atomic_write
 from ..io.netcdf import global_attributes
 
 SMALLEST_BASE = 8
@@ -132,12 +137,42 @@ def sobol_spec(config: dict, where: str = "sensitivity") -> SobolSpec:
                      resamples=int(config.get("resamples", 200)))
 
 
-def sample(spec: SobolSpec) -> np.ndarray:
-    """Saltelli's sample (n_cases, D) of the parameters, in SALib's block layout."""
+def sample(spec: SobolSpec, cache: str | Path | None = None) -> np.ndarray:
+    """Saltelli's sample (n_cases, D) of the parameters, in SALib's block layout.
+
+    With a ``cache`` folder, the sample is kept there (``sobol-<digest>.npy``) under a digest
+    of everything that makes it: the problem, the base sample size, the seed, the options and
+    SALib's version. The workflow draws the sample each time it reads the Snakefile, and
+    importing SALib's sampler (it imports ``scipy.stats``) costs about 1 s of that; a cache
+    that cannot be read or written is the same as none."""
+    if cache is not None:
+        path = Path(cache) / f"sobol-{_sample_digest(spec)}.npy"
+        try:
+            X = np.load(path, allow_pickle=False)
+            if X.shape == (spec.n_cases, len(spec.parameters)) and X.dtype == float:
+                return X
+        except (OSError, ValueError):
+            pass
     from SALib.sample import sobol
 
-    return sobol.sample(spec.problem, spec.base_samples, calc_second_order=False,
-                        scramble=True, seed=spec.seed)
+    X = sobol.sample(spec.problem, spec.base_samples, calc_second_order=False,
+                     scramble=True, seed=spec.seed)
+    if cache is not None:
+        try:
+            atomic_write(path, lambda tmp: np.save(tmp, X, allow_pickle=False))
+        except OSError:
+            pass
+    return X
+
+
+def _sample_digest(spec: SobolSpec) -> str:
+    try:
+        salib = metadata.version("SALib")
+    except metadata.PackageNotFoundError:
+        salib = "unknown"
+    made_of = {"problem": spec.problem, "base_samples": spec.base_samples, "seed": spec.seed,
+               "calc_second_order": False, "scramble": True, "SALib": salib}
+    return hashlib.sha256(json.dumps(made_of, sort_keys=True).encode()).hexdigest()[:32]
 
 
 def points(spec: SobolSpec, X: np.ndarray) -> list[dict[str, float]]:

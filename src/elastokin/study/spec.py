@@ -195,7 +195,8 @@ def study_schema() -> dict:
     return yamltext.load(text)
 
 
-def build_study(config: dict, config_dir: str | Path = ".") -> Study:
+def build_study(config: dict, config_dir: str | Path = ".", *,
+                sample_cache: str | Path | None = None) -> Study:
     """Validate a study configuration (plain data) and build the :class:`Study`.
 
     Every case is built (the case schema and the plausibility checks) and its motion checked
@@ -210,6 +211,10 @@ def build_study(config: dict, config_dir: str | Path = ".") -> Study:
         and ``report``.
     config_dir
         The directory that relative paths in ``config`` are resolved from.
+    sample_cache
+        A folder that keeps the sensitivity study's sample
+        (:func:`~elastokin.study.sensitivity.sample`), for a caller that builds the same
+        study again and again (the workflow, at every start).
 
     Raises
     ------
@@ -219,13 +224,14 @@ def build_study(config: dict, config_dir: str | Path = ".") -> Study:
     """
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        study = _build_study(config, config_dir)
+        study = _build_study(config, config_dir, sample_cache)
     for message in dict.fromkeys(str(w.message) for w in caught):
         warnings.warn(message, ConfigWarning, stacklevel=2)
     return study
 
 
-def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
+def _build_study(config: dict, config_dir: str | Path = ".",
+                 sample_cache: str | Path | None = None) -> Study:
     """Validate a study configuration (plain data) and build the :class:`Study`.
 
     Parameters
@@ -302,7 +308,7 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
     sensitivity, sensitivity_cases = None, ()
     if config.get("sensitivity"):
         sensitivity, sensitivity_cases = _sensitivity_cases(config["sensitivity"], base_settings,
-                                                            cases, motions)
+                                                            cases, motions, sample_cache)
     workspace = _workspace_settings(config.get("workspace_map"))
     optimisation = None
     if config.get("optimisation"):
@@ -319,7 +325,8 @@ def _build_study(config: dict, config_dir: str | Path = ".") -> Study:
                  chunks=chunks_of(sweeps, cases, execution["chunk_size"]))
 
 
-def _sensitivity_cases(config: dict, base_settings: dict, cases: dict, motions: set[str]):
+def _sensitivity_cases(config: dict, base_settings: dict, cases: dict, motions: set[str],
+                       sample_cache: str | Path | None = None):
     """The cases of a sensitivity study (``sobol-<k>``, the Saltelli sample in its order),
     each built and checked like a sweep's, added to ``cases``."""
     spec = sobol_spec(config)
@@ -327,7 +334,7 @@ def _sensitivity_cases(config: dict, base_settings: dict, cases: dict, motions: 
     names = []
     with warnings.catch_warnings(record=True) as caught:   # said once below, not per case
         warnings.simplefilter("always")
-        for k, point in enumerate(points(spec, sample(spec))):
+        for k, point in enumerate(points(spec, sample(spec, sample_cache))):
             name = f"sobol-{k:05d}"
             change_list = (*common, *(_override(key, v) for key, v in point.items()))
             settings = apply_overrides(base_settings, change_list)
