@@ -164,13 +164,8 @@ def kernels_warm_marker(solver_digest: str, settings: dict) -> Path | None:
     folder = Path(os.environ.get("NUMBA_CACHE_DIR") or imports.ROOT / "__pycache__")
     if not os.access(folder if folder.is_dir() else folder.parent, os.W_OK):
         return None
-    try:
-        numba = metadata.version("numba")
-    except metadata.PackageNotFoundError:
-        numba = "none"
-    case = hashlib.sha256(json.dumps(settings, sort_keys=True, default=str).encode())
-    tools = f"py{sys.version_info[0]}{sys.version_info[1]}-numba{numba}"
-    return folder / f"{_WARM_PREFIX}{solver_digest[:16]}-{case.hexdigest()[:16]}-{tools}"
+    tools = f"py{sys.version_info[0]}{sys.version_info[1]}-numba{installed_version('numba')}"
+    return folder / f"{_WARM_PREFIX}{solver_digest[:16]}-{data_digest(settings)[:16]}-{tools}"
 
 
 def mark_kernels_warm(marker: Path) -> None:
@@ -189,13 +184,28 @@ def mark_kernels_warm(marker: Path) -> None:
         pass
 
 
+def data_digest(data) -> str:
+    """SHA-256 (hex) of plain data (settings, a configuration) as canonical JSON: sorted keys,
+    no spaces, anything else as its ``str``."""
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def installed_version(dist: str) -> str:
+    """The installed version of the distribution ``dist``; ``"unknown"`` where it is not
+    installed."""
+    try:
+        return metadata.version(dist)
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
 def versions() -> dict[str, str]:
-    """Versions of elastokin, Python and the libraries that made the results."""
+    """Versions of elastokin, Python and the libraries that made the results (those
+    installed)."""
     out = {"elastokin": __version__, "python": sys.version.split()[0]}
     for dist in ("numpy", "scipy", "xarray", "netCDF4", "pandas", "matplotlib", "seaborn",
                  "jinja2", "weasyprint", "snakemake", "joblib", "pyyaml", "jsonschema"):
-        try:
-            out[dist] = metadata.version(dist)
-        except metadata.PackageNotFoundError:
-            pass
+        if (version := installed_version(dist)) != "unknown":
+            out[dist] = version
     return out

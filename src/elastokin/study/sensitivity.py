@@ -21,11 +21,8 @@ over an arbitrary numbering of them would depend on the numbering. Sweep the mat
 
 from __future__ import annotations
 
-import hashlib
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
-from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +31,7 @@ import xarray as xr
 from ..errors import ConfigError
 from ..io.atomic import atomic_write
 from ..io.netcdf import global_attributes
+from ..provenance import data_digest, installed_version
 
 SMALLEST_BASE = 8
 """The smallest base sample size at which the indices are reported."""
@@ -166,13 +164,9 @@ def sample(spec: SobolSpec, cache: str | Path | None = None) -> np.ndarray:
 
 
 def _sample_digest(spec: SobolSpec) -> str:
-    try:
-        salib = metadata.version("SALib")
-    except metadata.PackageNotFoundError:
-        salib = "unknown"
-    made_of = {"problem": spec.problem, "base_samples": spec.base_samples, "seed": spec.seed,
-               "calc_second_order": False, "scramble": True, "SALib": salib}
-    return hashlib.sha256(json.dumps(made_of, sort_keys=True).encode()).hexdigest()[:32]
+    return data_digest({"problem": spec.problem, "base_samples": spec.base_samples,
+                        "seed": spec.seed, "calc_second_order": False, "scramble": True,
+                        "SALib": installed_version("SALib")})[:32]
 
 
 def points(spec: SobolSpec, X: np.ndarray) -> list[dict[str, float]]:

@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import copy
 import functools
-import hashlib
-import json
 import re
 import warnings
 from dataclasses import dataclass, field
@@ -36,6 +34,7 @@ from ..io import yamltext
 from ..model.config import build_case
 from ..model.schema import validate_against
 from ..model.settings import apply_overrides, read_settings
+from ..provenance import data_digest
 from .execution import DEFAULT_EXECUTION, chunks_of, execution_settings
 from .figures import Figure, figure_spec
 from .names import BASE, _override
@@ -180,12 +179,7 @@ class Study:
 
     def digest(self) -> str:
         """SHA-256 of the study configuration and the base case settings (canonical JSON)."""
-        return _digest({"study": self.config, "base_settings": self.base_settings})
-
-
-def _digest(data) -> str:
-    text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=str)
-    return hashlib.sha256(text.encode()).hexdigest()
+        return data_digest({"study": self.config, "base_settings": self.base_settings})
 
 
 @functools.cache

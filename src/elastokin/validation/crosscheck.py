@@ -22,7 +22,6 @@ and why, where it is asserted); keep them equal.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from importlib import metadata
 from typing import Literal
 
 import numpy as np
@@ -32,6 +31,7 @@ from elastokin.model.config import build_case
 from elastokin.model.settings import apply_overrides
 
 from ..io.netcdf import global_attributes
+from ..provenance import installed_version
 from . import opensees_model as vm
 
 PoseName = Literal["home", "quarter", "half", "three_quarter", "general"]
@@ -382,14 +382,10 @@ def opensees_crosscheck(settings: dict, poses=POSES, radii=(0.002, 0.020),
         "rayleigh_term": ("rayleigh_term", ["mass", "stiffness"],
                           {"long_name": "Rayleigh term"}),
     }
-    try:
-        version = metadata.version("openseespy")
-    except metadata.PackageNotFoundError:       # pragma: no cover
-        version = "unknown"
     ds = xr.Dataset(data, coords=coords, attrs={
         **global_attributes("elastokin against OpenSeesPy at fixed poses",
                             "cross-check against OpenSeesPy"),
-        "opensees_version": version,
+        "opensees_version": installed_version("openseespy"),
         "n_modes": N_MODES,
         "transient_pose": TRANSIENT_POSE,
         "transient_steps": TRANSIENT_STEPS,
