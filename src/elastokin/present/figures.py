@@ -32,7 +32,7 @@ from ..quantities import (
     pretty_units,
 )
 from ..study.figures import Figure
-from .style import PALETTE, new_figure, save, scaled, style
+from .style import new_figure, palette, save, scaled, theme
 
 # ---- along the path ------------------------------------------------------------------------
 
@@ -55,11 +55,9 @@ def errors_time(ds, spec: Figure | None = None):
     """Paper Fig. 2: the platform's displacement, velocity and acceleration errors vs time;
     translation components and magnitude (left), rotation components (right). A start-up
     transient that dwarfs the rest of a panel (:func:`_dominates`) is drawn in an inset."""
-    import seaborn as sns
-
     fig, axes = new_figure(3, 2, (10, 8.5), sharex=True)
     t = ds["time"].values
-    colors = sns.color_palette(PALETTE, 4)
+    colors = palette(4)
     for row, quantity in enumerate(ERROR_QUANTITIES):
         for col, (da, comps, units) in enumerate((
                 (ds[quantity], AXES, TRANSLATION_UNITS[quantity]),
@@ -98,13 +96,11 @@ def errors_time(ds, spec: Figure | None = None):
 
 def stress_time(ds, spec: Figure | None = None):
     """Paper Fig. 6: the largest equivalent stress along each limb's link vs time."""
-    import seaborn as sns
-
     da = ds["max_equivalent_stress"]
     fig, axes = new_figure(1, 1, (8, 4.5))
     ax = axes[0, 0]
     factor, shown = scaled(da.values, da.attrs.get("units", "Pa"))
-    colors = sns.color_palette(PALETTE, da.sizes["limb"])
+    colors = palette(da.sizes["limb"])
     t = ds["time"].values
     for k, limb in enumerate(da["limb"].values):
         ax.plot(t, da.sel(limb=limb).values * factor, color=colors[k], lw=1.2,
@@ -163,16 +159,16 @@ def _draw(ax, rows, spec: Figure, y: str, hue: str | None, hue_order=None, legen
     import seaborn as sns
 
     n_hue = rows[hue].nunique() if hue else 1
-    palette = sns.color_palette(PALETTE, n_hue) if hue else None
+    colours = palette(n_hue) if hue else None
     if spec.axis.get("numeric", True):
-        sns.lineplot(data=rows, x="x", y=y, hue=hue, hue_order=hue_order, palette=palette,
+        sns.lineplot(data=rows, x="x", y=y, hue=hue, hue_order=hue_order, palette=colours,
                      marker="o", ax=ax, legend=bool(hue), estimator=None,
-                     color=None if hue else sns.color_palette(PALETTE)[0])
+                     color=None if hue else palette(1)[0])
     else:
         order = _category_order(rows, "x")
         sns.barplot(data=rows, x="x", y=y, hue=hue, hue_order=hue_order, order=order,
-                    palette=palette, ax=ax, legend=bool(hue), errorbar=None,
-                    color=None if hue else sns.color_palette(PALETTE)[0])
+                    palette=colours, ax=ax, legend=bool(hue), errorbar=None,
+                    color=None if hue else palette(1)[0])
     if hue and ax.get_legend() is not None:
         ax.legend(title=legend_title or hue.replace("_", " "), fontsize="small",
                   title_fontsize="small")
@@ -221,7 +217,7 @@ def stress(table, spec: Figure, ds=None):
                 import seaborn as sns
 
                 sns.lineplot(data=rows, x="x", y="y", hue="limb", style="limb", markers=True,
-                             palette=sns.color_palette(PALETTE, rows["limb"].nunique()),
+                             palette=palette(rows["limb"].nunique()),
                              estimator=None, ax=ax)
                 ax.set_xlabel(_axis_label(spec))
                 ax.legend(title="limb", fontsize="small", title_fontsize="small")
@@ -230,7 +226,7 @@ def stress(table, spec: Figure, ds=None):
 
                 order = _category_order(rows, "x")
                 sns.barplot(data=rows, x="limb", y="y", hue="x", hue_order=order, ax=ax,
-                            palette=sns.color_palette(PALETTE, len(order)), errorbar=None)
+                            palette=palette(len(order)), errorbar=None)
                 ax.set_xlabel("limb")
                 ax.legend(title=spec.axis["long_name"], fontsize="small",
                           title_fontsize="small")
@@ -246,8 +242,6 @@ def frequency(table, spec: Figure, ds=None):
     """Paper Figs. 11, 13: the first natural frequency (mean along the path, band min–max) vs a
     numeric parameter; Fig. 12: for a categorical one (materials), the first natural frequency
     along the path of every case, from the sweep dataset ``ds``."""
-    import seaborn as sns
-
     categorical = not spec.axis.get("numeric", True)
     if categorical:
         if ds is None:
@@ -257,7 +251,7 @@ def frequency(table, spec: Figure, ds=None):
         x, hue = spec.axis["parameter"], spec.hue
         f1 = ds["natural_frequency"].sel(mode=1)
         x_levels = [str(v) for v in ds[x].values]
-        colors = sns.color_palette(PALETTE, len(x_levels))
+        colors = palette(len(x_levels))
         hue_levels = [str(v) for v in ds[hue].values] if hue else [None]
         fig, axes = new_figure(1, len(hue_levels), (10, 4.2), sharey=True)
         for j, hv in enumerate(hue_levels):
@@ -278,7 +272,7 @@ def frequency(table, spec: Figure, ds=None):
     ax = axes[0, 0]
     hue = spec.hue
     levels = _category_order(table, hue) if hue else [None]
-    colors = sns.color_palette(PALETTE, max(len(levels), 1))
+    colors = palette(max(len(levels), 1))
     mean = _frame(table, spec, "first_natural_frequency", "mean")
     low = _frame(table, spec, "first_natural_frequency", "min")
     high = _frame(table, spec, "first_natural_frequency", "max")
@@ -310,13 +304,12 @@ def draw_figure(spec: Figure | dict, sweep, table, png, svg=None, dpi: int = 150
     file paths."""
     if isinstance(spec, dict):
         spec = Figure(**spec)
-    (axes_style, context) = style()
     import matplotlib.pyplot as plt
 
     ds = read_dataset(sweep) if isinstance(sweep, (str, os.PathLike)) else sweep
     if isinstance(table, (str, os.PathLike)):
         table = read_table(table)
-    with axes_style, context:
+    with theme():
         draw = KINDS[spec.kind]
         fig = draw(ds, spec) if spec.kind.endswith("_time") else draw(table, spec, ds)
         number = f"Fig. {spec.number}: " if spec.number else ""

@@ -8,7 +8,7 @@ import os
 import numpy as np
 
 from ..io.netcdf import read_dataset
-from .style import PALETTE, new_figure, save, style
+from .style import new_figure, palette, save, theme
 
 OPTIMISATION_CAPTION = (
     "Design optimisation of the links (pymoo, NSGA-II survival). Left: every evaluated design, "
@@ -26,12 +26,10 @@ def _load(item):
 
 def optimisation_figure(ds, optimum=None, base_case=None):
     """The designs in the objective plane (left) and the error histories (right)."""
-    import seaborn as sns
-
     fig, axes = new_figure(1, 2, (11, 4.6))
     ax = axes[0, 0]
     materials = sorted({str(m) for m in ds["link_material_name"].values})
-    colors = dict(zip(materials, sns.color_palette(PALETTE, max(len(materials), 2))))
+    colors = dict(zip(materials, palette(max(len(materials), 2))))
     mass = ds["link_mass"].values
     error = ds["peak_displacement_error"].values * 1e6
     feasible = ds["feasible"].values.astype(bool)
@@ -81,8 +79,7 @@ def draw_optimisation(dataset, png, svg=None, optimum=None, base_case=None, dpi:
     import matplotlib.pyplot as plt
 
     ds = _load(dataset)
-    axes_style, context = style()
-    with axes_style, context:
+    with theme():
         fig = optimisation_figure(ds, optimum, base_case)
         fig.suptitle("Design optimisation: link mass against displacement error",
                      fontsize="large")

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..io.netcdf import read_dataset
-from .style import PALETTE, save, style
+from .style import palette, save, theme
 
 MODE_SHAPES_CAPTION = (
     "The robot at the start of its path (t = 0 s), drawn from its modes dataset "
@@ -154,10 +154,9 @@ def mode_shape_figure(ds, modes=(1, 2, 3), k: int = 0, amplitude: float | None =
     """The reference geometry and the mode shapes ``modes`` at time index ``k``, each drawn
     with its largest displacement at ``amplitude`` (m; default :func:`display_amplitude`)."""
     import matplotlib.pyplot as plt
-    import seaborn as sns
 
     amplitude = display_amplitude(ds, k) if amplitude is None else amplitude
-    colours = sns.color_palette(PALETTE, len(modes) + 1)
+    colours = palette(len(modes) + 1)
     n = len(modes) + 1
     cols = 2 if n > 1 else 1
     rows = math.ceil(n / cols)
@@ -190,8 +189,7 @@ def _drawn(make_figure, title: str, ds, png, svg, dpi: int):
     to ``png`` (and ``svg``) and closed; returns the paths written."""
     import matplotlib.pyplot as plt
 
-    axes_style, context = style()
-    with axes_style, context:
+    with theme():
         fig = make_figure()
         fig.suptitle(f"{title} ({ds.attrs.get('case', '')})", fontsize="large")
         paths = save(fig, png, svg, dpi)
@@ -226,8 +224,7 @@ def animate_mode(dataset, path, mode: int = 1, k: int = 0, amplitude: float | No
     amplitude = display_amplitude(ds, k) if amplitude is None else amplitude
     still = outline(ds, k)
     extreme = [outline(ds, k, mode, s * amplitude) for s in (-1.0, 1.0)]
-    axes_style, context = style()
-    with axes_style, context:
+    with theme():
         fig = plt.figure(figsize=(5.4, 4.6))
         ax = fig.add_subplot(projection="3d")
 

@@ -7,7 +7,7 @@ import os
 import numpy as np
 
 from ..io.netcdf import read_dataset
-from .style import PALETTE, new_figure, save, style
+from .style import new_figure, palette, save, theme
 
 SENSITIVITY_CAPTION = (
     "Sobol indices of each output over the ranges of the sensitivity study (Saltelli sampling, "
@@ -20,12 +20,10 @@ SENSITIVITY_CAPTION = (
 def sensitivity_figure(ds):
     """Bars of the first-order and total indices per output (top) and the total indices
     against the base sample size (bottom)."""
-    import seaborn as sns
-
     outputs = [str(o) for o in ds["output"].values]
     params = [str(p) for p in ds["parameter"].values]
     fig, axes = new_figure(2, len(outputs), (3.2 * len(outputs) + 1, 6.5))
-    colors = sns.color_palette(PALETTE, max(len(params), 2))
+    colors = palette(max(len(params), 2))
     x = np.arange(len(params))
     last = ds.isel(base_samples=-1)
     for j, output in enumerate(outputs):
@@ -60,8 +58,7 @@ def draw_sensitivity(dataset, png, svg=None, dpi: int = 150):
     import matplotlib.pyplot as plt
 
     ds = read_dataset(dataset) if isinstance(dataset, (str, os.PathLike)) else dataset
-    axes_style, context = style()
-    with axes_style, context:
+    with theme():
         fig = sensitivity_figure(ds)
         fig.suptitle("Global sensitivity: Sobol indices of the outputs", fontsize="large")
         paths = save(fig, png, svg, dpi)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io.netcdf import read_dataset
-from .style import PALETTE, new_figure, save, scaled, style
+from .style import new_figure, palette, save, scaled, theme
 
 VALIDATION_FIGURES = {
     "opensees_frequencies": {
@@ -76,8 +76,6 @@ def _floor(values):
 
 def opensees_frequencies(ds):
     """Relative frequency differences per mode, for each section (columns)."""
-    import seaborn as sns
-
     radii = ds["link_radius"].values
     fig, axes = new_figure(1, len(radii), (5.2 * len(radii) + 0.8, 4.6), sharey=True)
     f = ds["frequency"]
@@ -90,7 +88,7 @@ def opensees_frequencies(ds):
         ("hermite5 16 el. vs OpenSees extrapolated", "elastokin hermite5, 16 el.", rich,
          "richardson_16"),
     ]
-    colors = sns.color_palette(PALETTE, len(series))
+    colors = palette(len(series))
     modes = ds["mode"].values
     for j, radius in enumerate(radii):
         ax = axes[0, j]
@@ -118,13 +116,11 @@ def opensees_frequencies(ds):
 
 def opensees_transient(ds):
     """Platform translation histories of both programs and their relative difference."""
-    import seaborn as sns
-
     radii = ds["transient_radius"].values
     fig, axes = new_figure(2, len(radii), (4.8 * len(radii) + 2.6, 6.8), sharex=True)
     t = ds["step_time"].values
     factor_t, shown_t = scaled(t, "s")
-    colors = sns.color_palette(PALETTE, ds.sizes["damping"])
+    colors = palette(ds.sizes["damping"])
     tol = float(ds["criterion_tolerance"].sel(criterion="transient"))
     for j, radius in enumerate(radii):
         ek = ds["transient_elastokin"].sel(transient_radius=radius)
@@ -155,15 +151,13 @@ def opensees_transient(ds):
 
 def mesh_convergence(ds):
     """Relative change on halving the mesh vs element size, per element, with fitted orders."""
-    import seaborn as sns
-
     panels = (("first_frequency", "first natural frequency at t = 0"),
               ("peak_equivalent_stress", "peak equivalent stress"),
               ("peak_displacement_error", "peak displacement error"))
     fig, axes = new_figure(1, len(panels), (14, 4.6))
     counts = ds["elements_per_link"].values.astype(float)
     h = 1.0 / counts
-    colors = sns.color_palette(PALETTE, ds.sizes["element"])
+    colors = palette(ds.sizes["element"])
     for ax, (name, label) in zip(axes[0], panels):
         for k, element in enumerate(ds["element"].values):
             q = ds[name].sel(element=element).values
@@ -189,8 +183,6 @@ def mesh_convergence(ds):
 
 def time_step_convergence(ds):
     """Change of each history on halving the step, relative to its first change, vs dt."""
-    import seaborn as sns
-
     names = (("displacement_error", "displacement error"), ("velocity_error", "velocity error"),
              ("acceleration_error", "acceleration error"),
              ("equivalent_stress", "equivalent stress"))
@@ -198,7 +190,7 @@ def time_step_convergence(ds):
     ax = axes[0, 0]
     dt = ds["time_step"].values
     factor, shown = scaled(dt, "s")
-    colors = sns.color_palette(PALETTE, len(names))
+    colors = palette(len(names))
     for k, (name, label) in enumerate(names):
         change = ds[f"{name}_change"].values[:-1]
         p = float(ds[f"{name}_order"])
@@ -217,14 +209,12 @@ def time_step_convergence(ds):
 
 def energy_balance(ds, tolerance: float = 1e-10):
     """Energy terms, energy residual and equation residual of a case along its path."""
-    import seaborn as sns
-
     terms = {"kinetic_energy": "kinetic energy ½ u̇ᵀMu̇", "strain_energy": "strain energy ½ uᵀKu",
              "external_work": "work of the loads Q", "dissipated_energy": "dissipated (Rayleigh)",
              "parametric_work": "work of the change of M, K along the path"}
     fig, axes = new_figure(3, 1, (9, 8.5), sharex=True)
     t = ds["time"].values
-    colors = sns.color_palette(PALETTE, len(terms))
+    colors = palette(len(terms))
     top, middle, bottom = axes[:, 0]
     factor, shown = scaled(np.concatenate([ds[n].values for n in terms]), "J")
     for k, (name, label) in enumerate(terms.items()):
@@ -268,11 +258,10 @@ def draw_validation_figure(name: str, dataset, png, svg=None, dpi: int = 150, **
     into ``png`` (and ``svg``); ``options`` go to the drawing function (``tolerance`` of
     ``energy_balance``). Returns the paths written."""
     _check_validation_figure(name)
-    (axes_style, context) = style()
     import matplotlib.pyplot as plt
 
     ds = read_dataset(dataset) if isinstance(dataset, (str, os.PathLike)) else dataset
-    with axes_style, context:
+    with theme():
         fig = VALIDATION_KINDS[name](ds, **options)
         fig.suptitle(VALIDATION_FIGURES[name]["title"], fontsize="large")
         paths = save(fig, png, svg, dpi)

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..io.netcdf import read_dataset
 from ..quantities import pretty_units
-from .style import new_figure, save, scaled, style
+from .style import new_figure, save, scaled, theme
 
 WORKSPACE_CAPTION = (
     "The structure at rest over a grid of platform positions (B's height from the R-P-S "
@@ -59,8 +59,7 @@ def draw_workspace(dataset, png, svg=None, base_case=None, dpi: int = 150):
     if base_case is not None:
         base = read_dataset(base_case) if isinstance(base_case, (str, os.PathLike)) else base_case
         path_xy = base["platform_position"].values[:, :2]
-    axes_style, context = style()
-    with axes_style, context:
+    with theme():
         fig = workspace_figure(ds, path_xy)
         fig.suptitle("Workspace map: the structure at rest over the platform positions",
                      fontsize="large")
