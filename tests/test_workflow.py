@@ -114,6 +114,21 @@ def test_report_holds_every_figure_and_the_claims(tiny):
     assert pdf_pages(pdf) >= 3
 
 
+def test_the_pdf_is_the_same_file_when_made_again_from_its_html(tiny, tmp_path):
+    """Reproducible PDF: the report's HTML rendered again in this process gives the workflow's
+    PDF byte for byte. WeasyPrint subsets the fonts with harfbuzz where libharfbuzz-subset is
+    installed; its fallback, fontTools, gave files that differ from one process to the next."""
+    ffi = pytest.importorskip("weasyprint.text.ffi")
+    if ffi.harfbuzz_subset is None:
+        pytest.skip("libharfbuzz-subset is not installed (Debian: libharfbuzz-subset0), so "
+                    "WeasyPrint subsets the fonts with fontTools")
+    from elastokin.present.report.document import write_pdf
+
+    report = tiny[0] / "results" / "report"
+    again = write_pdf((report / "report.html").read_text(), tmp_path / "again.pdf")
+    assert again.read_bytes() == (report / "report.pdf").read_bytes()
+
+
 def test_validation_chapter_at_the_tiny_sizes_passes(tiny):
     """The tiny study's validation targets: OpenSees at one pose and section, the small mesh and
     step studies, the balances of its three cases; every check passes and the report says so."""
