@@ -3,7 +3,7 @@ datasets."""
 
 from elastokin.io.log import logged
 from elastokin.io.netcdf import read_dataset
-from elastokin.present.validation_figures import draw_validation_figures
+from elastokin.present.validation_figures import draw_validation_figures, equation_tolerance_of
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 
@@ -12,6 +12,8 @@ with logged(smk.log[0]):
                 ("opensees", "mesh", "time_step", "base_case") if hasattr(smk.input, source)}
     options = {}
     if hasattr(smk.input, "balances"):
-        options["tolerance"] = read_dataset(smk.input.balances).attrs["equation_tolerance"]
+        # the base case's own tolerance, the one its verdict in the balances table uses
+        case = read_dataset(smk.input.base_case, lambda ds: []).attrs["case"]
+        options["tolerance"] = equation_tolerance_of(read_dataset(smk.input.balances), case)
     draw_validation_figures(smk.params.figures, datasets, smk.output.png, smk.output.svg,
                             **options)

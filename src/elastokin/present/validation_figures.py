@@ -207,6 +207,15 @@ def time_step_convergence(ds):
     return fig
 
 
+def equation_tolerance_of(balances, case: str) -> float:
+    """The tolerance of the equation residual of ``case`` in a balances dataset: its own,
+    which grows with its Newmark amplification κ_N (``equation_tolerance``); the one floor of
+    all cases in a dataset written before the tolerance was per case."""
+    if "equation_tolerance" in balances:
+        return float(balances["equation_tolerance"].sel(case=case))
+    return float(balances.attrs["equation_tolerance"])
+
+
 def energy_balance(ds, tolerance: float = 1e-10):
     """Energy terms, energy residual and equation residual of a case along its path."""
     terms = {"kinetic_energy": "kinetic energy ½ u̇ᵀMu̇", "strain_energy": "strain energy ½ uᵀKu",

@@ -10,7 +10,7 @@ import numpy as np
 
 from ...io.netcdf import read_dataset
 from ...quantities import format_quantity
-from ..validation_figures import VALIDATION_FIGURES
+from ..validation_figures import VALIDATION_FIGURES, equation_tolerance_of
 from .tables import TABLE_CASES, fmt, png_data_uri
 
 _ANALYSES = ("modal", "static gravity", "assembled matrices", "transient")
@@ -156,11 +156,6 @@ def balance_tables(ds) -> dict:
     cases nearest their tolerances (every failure among them first; ``shown`` of ``total``),
     the verdict counts of all."""
     per_case = "equation_tolerance" in ds        # older datasets: one tolerance for all
-
-    def tolerance(c) -> float:
-        return float(ds["equation_tolerance"].sel(case=c) if per_case
-                     else ds.attrs["equation_tolerance"])
-
     cases = list(ds["case"].values)
     if len(cases) > TABLE_CASES:
         # each case's residuals over their tolerances, the nearest first (ties in case order)
@@ -175,7 +170,8 @@ def balance_tables(ds) -> dict:
              "n_steps": int(ds["n_steps"].sel(case=c)),
              "energy": _sci(ds["relative_energy_residual"].sel(case=c)),
              "equation": _sci(ds["max_equation_residual"].sel(case=c)),
-             "equation_tolerance": _sci(tolerance(c)) if per_case else f"{tolerance(c):.0e}",
+             "equation_tolerance": (_sci(equation_tolerance_of(ds, c)) if per_case
+                                   else f"{equation_tolerance_of(ds, c):.0e}"),
              "first": _sci(ds["first_step_equation_residual"].sel(case=c)),
              "energy_verdict": str(ds["energy_verdict"].sel(case=c).values),
              "equation_verdict": str(ds["equation_verdict"].sel(case=c).values)}
