@@ -16,7 +16,7 @@ import xarray as xr
 
 from elastokin.io.netcdf import read_dataset, write_dataset
 from elastokin.model.settings import read_settings
-from elastokin.present.validation_figures import equation_tolerance_of
+from elastokin.present.validation_figures import equation_tolerances
 from elastokin.validation import convergence as cv
 from elastokin.validation import crosscheck as cc
 from elastokin.validation import opensees_model as vm
@@ -256,9 +256,10 @@ def test_the_equation_tolerance_follows_the_newmark_amplification_of_round_off()
         assert (float(row["equation_tolerance"]) > cv.EQUATION_TOLERANCE) == slender
         # the energy balance figure draws the same tolerance as the verdict's
         summary = cv.balance_summary([ds], ["x"])
-        assert equation_tolerance_of(summary, "x") == float(row["equation_tolerance"])
-        assert equation_tolerance_of(summary.drop_vars("equation_tolerance"), "x") \
-            == cv.EQUATION_TOLERANCE          # a dataset of before: the floor of all cases
+        assert float(equation_tolerances(summary).sel(case="x")) \
+            == float(row["equation_tolerance"])
+        assert float(equation_tolerances(summary.drop_vars("equation_tolerance")).sel(
+            case="x")) == cv.EQUATION_TOLERANCE   # a dataset of before: the floor of all cases
         # an unbalanced equation is still caught: a residual of 1e-4 fails at any κ_N here
         bad = ds.copy()
         bad["equation_residual"] = bad["equation_residual"] * 0 + 1e-4

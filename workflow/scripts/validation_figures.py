@@ -3,7 +3,7 @@ datasets."""
 
 from elastokin.io.log import logged
 from elastokin.io.netcdf import read_dataset
-from elastokin.present.validation_figures import draw_validation_figures, equation_tolerance_of
+from elastokin.present.validation_figures import draw_validation_figures, equation_tolerances
 
 smk = snakemake  # noqa: F821 (injected by Snakemake)
 
@@ -14,6 +14,7 @@ with logged(smk.log[0]):
     if hasattr(smk.input, "balances"):
         # the base case's own tolerance, the one its verdict in the balances table uses
         case = read_dataset(smk.input.base_case, lambda ds: []).attrs["case"]
-        options["tolerance"] = equation_tolerance_of(read_dataset(smk.input.balances), case)
+        tolerances = equation_tolerances(read_dataset(smk.input.balances))
+        options["tolerance"] = float(tolerances.sel(case=case))
     draw_validation_figures(smk.params.figures, datasets, smk.output.png, smk.output.svg,
                             **options)

@@ -207,13 +207,16 @@ def time_step_convergence(ds):
     return fig
 
 
-def equation_tolerance_of(balances, case: str) -> float:
-    """The tolerance of the equation residual of ``case`` in a balances dataset: its own,
-    which grows with its Newmark amplification κ_N (``equation_tolerance``); the one floor of
-    all cases in a dataset written before the tolerance was per case."""
+def equation_tolerances(balances):
+    """The tolerance of each case's equation residual in a balances dataset, over ``case``:
+    its own, which grows with its Newmark amplification κ_N (``equation_tolerance``); in a
+    dataset written before the tolerance was per case, the one floor of all cases."""
     if "equation_tolerance" in balances:
-        return float(balances["equation_tolerance"].sel(case=case))
-    return float(balances.attrs["equation_tolerance"])
+        return balances["equation_tolerance"]
+    import xarray as xr
+
+    return xr.DataArray(np.full(balances.sizes["case"], balances.attrs["equation_tolerance"]),
+                        coords={"case": balances["case"]}, dims="case")
 
 
 def energy_balance(ds, tolerance: float = 1e-10):

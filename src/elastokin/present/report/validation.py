@@ -10,7 +10,7 @@ import numpy as np
 
 from ...io.netcdf import read_dataset
 from ...quantities import format_quantity
-from ..validation_figures import VALIDATION_FIGURES, equation_tolerance_of
+from ..validation_figures import VALIDATION_FIGURES, equation_tolerances
 from .tables import TABLE_CASES, fmt, png_data_uri
 
 _ANALYSES = ("modal", "static gravity", "assembled matrices", "transient")
@@ -156,22 +156,21 @@ def balance_tables(ds) -> dict:
     cases nearest their tolerances (every failure among them first; ``shown`` of ``total``),
     the verdict counts of all."""
     per_case = "equation_tolerance" in ds        # older datasets: one tolerance for all
+    tolerances = equation_tolerances(ds)
     cases = list(ds["case"].values)
     if len(cases) > TABLE_CASES:
         # each case's residuals over their tolerances, the nearest first (ties in case order)
-        tolerances = (ds["equation_tolerance"].values if per_case
-                      else ds.attrs["equation_tolerance"])
         closeness = np.maximum(
             ds["relative_energy_residual"].values / ds.attrs["energy_tolerance"],
-            ds["max_equation_residual"].values / tolerances)
+            ds["max_equation_residual"].values / tolerances.values)
         cases = [cases[k] for k in np.argsort(-closeness, kind="stable")[:TABLE_CASES]]
     rows = [{"case": str(c),
              "time_step": format_quantity(float(ds["time_step"].sel(case=c)), "s"),
              "n_steps": int(ds["n_steps"].sel(case=c)),
              "energy": _sci(ds["relative_energy_residual"].sel(case=c)),
              "equation": _sci(ds["max_equation_residual"].sel(case=c)),
-             "equation_tolerance": (_sci(equation_tolerance_of(ds, c)) if per_case
-                                   else f"{equation_tolerance_of(ds, c):.0e}"),
+             "equation_tolerance": (_sci(tolerances.sel(case=c)) if per_case
+                                   else f"{float(tolerances.sel(case=c)):.0e}"),
              "first": _sci(ds["first_step_equation_residual"].sel(case=c)),
              "energy_verdict": str(ds["energy_verdict"].sel(case=c).values),
              "equation_verdict": str(ds["equation_verdict"].sel(case=c).values)}
