@@ -117,16 +117,23 @@ def test_report_holds_every_figure_and_the_claims(tiny):
 def test_the_pdf_is_the_same_file_when_made_again_from_its_html(tiny, tmp_path):
     """Reproducible PDF: the report's HTML rendered again in this process gives the workflow's
     PDF byte for byte. WeasyPrint subsets the fonts with harfbuzz where libharfbuzz-subset is
-    installed; its fallback, fontTools, gave files that differ from one process to the next."""
+    installed; its fallback, fontTools, gave files that differ from one process to the next.
+    And it is the file WeasyPrint makes alone."""
     ffi = pytest.importorskip("weasyprint.text.ffi")
     if ffi.harfbuzz_subset is None:
         pytest.skip("libharfbuzz-subset is not installed (Debian: libharfbuzz-subset0), so "
                     "WeasyPrint subsets the fonts with fontTools")
+    import weasyprint
+
     from elastokin.present.report.document import write_pdf
 
     report = tiny[0] / "results" / "report"
-    again = write_pdf((report / "report.html").read_text(), tmp_path / "again.pdf")
+    html = (report / "report.html").read_text()
+    again = write_pdf(html, tmp_path / "again.pdf")
     assert again.read_bytes() == (report / "report.pdf").read_bytes()
+    # the figures embedded as they are (elastokin.present.report.pdf) leave it WeasyPrint's
+    # own file: the same bytes as WeasyPrint's re-encoding of every image
+    assert weasyprint.HTML(string=html).write_pdf() == again.read_bytes()
 
 
 def test_validation_chapter_at_the_tiny_sizes_passes(tiny):

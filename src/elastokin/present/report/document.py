@@ -25,6 +25,7 @@ from ...model.settings import load_yaml
 from ...provenance import source_digests, versions
 from ...quantities import format_quantity
 from .modes import modes_context
+from .pdf import write_pdf
 from .tables import (
     configuration_rows,
     fmt,
@@ -311,17 +312,6 @@ def render_html(context: dict, template: str | Path | None = None) -> str:
                              undefined=jinja2.StrictUndefined, trim_blocks=True,
                              lstrip_blocks=True)
     return env.from_string(text).render(**context)
-
-
-def write_pdf(html: str, path) -> Path:
-    """Render ``html`` to a PDF with WeasyPrint."""
-    import logging
-
-    import weasyprint
-
-    logging.getLogger("weasyprint").setLevel(logging.ERROR)
-    logging.getLogger("fontTools").setLevel(logging.ERROR)
-    return atomic_write(path, lambda tmp: weasyprint.HTML(string=html).write_pdf(tmp))
 
 
 def write_report(meta: dict, base_case, table, claims, figures: dict, html_path, pdf_path=None,
