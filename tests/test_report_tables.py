@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from elastokin.present.report.tables import TABLE_CASES, _wide_table
+from elastokin.present.report.tables import TABLE_CASES, _wide_table, breakable
 from elastokin.present.report.validation import balance_tables
 
 
@@ -60,3 +60,29 @@ def test_a_summarised_balance_table_keeps_the_failures_and_counts_every_case():
     assert out["shown"] == TABLE_CASES and out["total"] == n
     assert [r["case"] for r in out["rows"][:4]] == ["c37", "c5", "c0", "c1"]   # ties in order
     assert out["counts"] == {"passed": 2 * n - 1, "failed": 1, "checked": 2 * n}
+
+
+def test_a_case_name_breaks_after_its_separators_only():
+    # the name's text is unchanged (a browser or PDF reader drops <wbr>); the breaks fall
+    # between its parts, never inside a word or a number
+    name = "materials_links-copper__trajectory_duration-0.1__phase--1.5"
+    html = str(breakable(name))
+    assert html.replace("<wbr>", "") == name
+    assert html == ("materials_<wbr>links-<wbr>copper__<wbr>trajectory_<wbr>duration-<wbr>0.1__"
+                    "<wbr>phase--<wbr>1.5")
+    assert str(breakable("reference")) == "reference"
+    assert str(breakable("trailing_")) == "trailing_"
+
+
+def test_a_case_name_is_escaped():
+    assert str(breakable("a<b>&'c_d")) == "a&lt;b&gt;&amp;&#39;c_<wbr>d"
+
+
+def test_a_template_has_the_breakable_filter(tmp_path):
+    from elastokin.present.report.document import render_html
+
+    template = tmp_path / "t.html.j2"
+    template.write_text("{% for c in cases %}<td class=\"case\">{{ c | breakable }}</td>"
+                        "{% endfor %}")
+    assert render_html({"cases": ["a_b", "<x>"]}, template) == (
+        '<td class="case">a_<wbr>b</td><td class="case">&lt;x&gt;</td>')

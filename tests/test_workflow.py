@@ -13,6 +13,7 @@ from conftest import ROOT, SNAKEMAKE, TINY, run_snakemake
 from elastokin import provenance
 from elastokin.io.netcdf import read_dataset, write_dataset
 from elastokin.present.report.document import REPORTED_STAGES
+from elastokin.present.report.tables import TABLE_CASES, breakable
 from elastokin.present.validation_figures import VALIDATION_FIGURES
 from elastokin.study.spec import load_study
 from elastokin.validation.convergence import balance_summary
@@ -166,8 +167,15 @@ def test_validation_chapter_at_the_tiny_sizes_passes(tiny):
                  "validation-balances"):
         assert f'id="{part}"' in chapter
     assert "✔ pass" in chapter and "✘ fail" not in chapter
-    assert chapter.count("<tr><td>") >= (opensees.sizes["comparison"] // 2
-                                         + len(study.cases))
+    assert chapter.count("<tr><td") >= (opensees.sizes["comparison"] // 2
+                                        + len(study.cases))
+    # the balances table's cases (those nearest their tolerances), their names breakable
+    # after their separators only
+    shown = re.findall(r'<tr><td class="case">(.*?)</td>', chapter)
+    assert len(shown) == min(len(study.cases), TABLE_CASES)
+    for cell in shown:
+        assert cell == str(breakable(cell.replace("<wbr>", "")))
+        assert cell.replace("<wbr>", "") in study.cases
 
 
 def pdf_pages(pdf: bytes) -> int:

@@ -27,6 +27,7 @@ from ...quantities import format_quantity
 from .modes import modes_context
 from .pdf import write_pdf
 from .tables import (
+    breakable,
     configuration_rows,
     fmt,
     indicator_tables,
@@ -311,6 +312,7 @@ def render_html(context: dict, template: str | Path | None = None) -> str:
                                                                   default_for_string=True),
                              undefined=jinja2.StrictUndefined, trim_blocks=True,
                              lstrip_blocks=True)
+    env.filters["breakable"] = breakable
     return env.from_string(text).render(**context)
 
 

@@ -4,6 +4,7 @@ indicators of each sweep, as plain data for the template."""
 from __future__ import annotations
 
 import base64
+import re
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +18,22 @@ def png_data_uri(path) -> str:
     """The PNG file ``path`` as a data URI, so the HTML report is one self-contained file."""
     data = Path(path).read_bytes()
     return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
+
+
+_SEPARATOR = re.compile(r"(_+|-+)(?=.)")
+
+
+def breakable(name: str):
+    """A case name (one long token such as ``platform_mass-26.28__section_radius-0.016``),
+    HTML-escaped, with a line-break opportunity (``<wbr>``) after each separator of its parts
+    (``_`` or ``__``, ``-``), so a narrow column breaks it there and not inside a word or a
+    number. WeasyPrint's table layout then sizes the column by those parts; breaking the name
+    at any character (CSS ``overflow-wrap: anywhere``) made it measure the name character by
+    character, a second of the default study's report."""
+    from markupsafe import Markup, escape
+
+    # escaping makes entities of <, >, &, ' and ", none of which holds a separator
+    return Markup(_SEPARATOR.sub(r"\1<wbr>", str(escape(name))))
 
 
 def fmt(value, digits=4) -> str:
