@@ -79,21 +79,22 @@ def prepared(overrides=(), n_steps=1000):
     return case, asm, asm.loads()
 
 
-def newmark_rate(overrides=(), n_steps=1000, repeat=5, compiled=True) -> float:
-    """Newmark steps per second, matrices and loads re-evaluated at every step: the compiled
-    whole-trajectory loop that ``simulate`` runs, or (``compiled=False``) the step-by-step
-    path it replaced."""
+def _newmark_loop(overrides=(), n_steps=1000, compiled=True):
+    """A call that integrates ``n_steps`` Newmark steps of the reference case, matrices and
+    loads re-evaluated at every step: the compiled whole-trajectory loop that ``simulate``
+    runs, or (``compiled=False``) the step-by-step path it replaced."""
     case, asm, loads = prepared(overrides, n_steps)
     damping = Rayleigh(17.2, 1.75e-5)
     u0 = np.zeros(asm.n_dof)
     dt = case.integration.time_step
     if compiled:
-        sec = median_time(lambda: integrate_trajectory(asm, loads, dt, u0, u0, u0,
-                                                       damping=damping), repeat)
-    else:
-        sec = median_time(lambda: integrate(lambda k: asm.step(k, damping, loads[k]), n_steps,
-                                            dt, u0, u0), repeat)
-    return n_steps / sec
+        return lambda: integrate_trajectory(asm, loads, dt, u0, u0, u0, damping=damping)
+    return lambda: integrate(lambda k: asm.step(k, damping, loads[k]), n_steps, dt, u0, u0)
+
+
+def newmark_rate(overrides=(), n_steps=1000, repeat=5, compiled=True) -> float:
+    """Newmark steps per second of :func:`_newmark_loop`."""
+    return n_steps / median_time(_newmark_loop(overrides, n_steps, compiled), repeat)
 
 
 def modal_time(overrides=(), n_modes=10, repeat=20) -> float:
@@ -208,12 +209,20 @@ def process_rate(repeat: int = 5) -> dict:
     rate is the extra steps over the extra time. Run with the command's default threads (a
     second thread reduces the blocks of steps where the process has two cores) and with
     ``--threads 1``, interleaved; each also as CPU time (user + system of the process), the
-    cost a case has where every core runs a case of its own."""
+    cost a case has where every core runs a case of its own.
+
+    Between the repetitions the compiled Newmark loop alone is timed too (1,000 steps of the
+    reference case, in this process): the marginal rate with two threads cannot exceed it (the
+    steps are sequential), so the pair, measured together, tells a slow host from slow code."""
     out = {}
     threads = {"": [], "_one_thread": ["--threads", "1"]}
     runs = {(label, duration): [] for label in threads for duration in (1, 6)}
     cpu = {key: [] for key in runs}
+    kernel = _newmark_loop()
+    kernel()                                 # compiled and cached before the first timing
+    kernel_runs = []
     for _ in range(repeat):
+        kernel_runs.append(median_time(kernel, 3))
         for label, extra in threads.items():
             for duration in (1, 6):
                 with tempfile.TemporaryDirectory() as tmp:
@@ -235,6 +244,7 @@ def process_rate(repeat: int = 5) -> dict:
         for kind in ("", "_cpu"):
             out[f"process_marginal{label}{kind}_steps_per_s"] = 25000 / (
                 out[f"process_6s_path{label}{kind}_s"] - out[f"process_1s_path{label}{kind}_s"])
+    out["newmark_loop_alongside_steps_per_s"] = 1000 / float(np.median(kernel_runs))
     return out
 
 
@@ -487,6 +497,8 @@ def main(argv=None) -> int:
     rows.append(("  the same, --threads 1", out["process_marginal_one_thread_steps_per_s"], ""))
     rows.append(("  the same in CPU time, --threads 1",
                  out["process_marginal_one_thread_cpu_steps_per_s"], ""))
+    rows.append(("  the compiled Newmark loop alone, timed between them, steps/s",
+                 out["newmark_loop_alongside_steps_per_s"], ""))
     rows.append(("fixed cost of a case inside a chunk, s", out["chunk_fixed_cost_s"], "<= 0.15"))
     width = max(len(r[0]) for r in rows)
     for name, value, target in rows:
@@ -511,6 +523,8 @@ def _print_scale(out: dict) -> None:
                   f"{out[f'process_1s_path{label}_cpu_s']:.2f} / "
                   f"{out[f'process_6s_path{label}_cpu_s']:.2f} s: "
                   f"{out[f'process_marginal{label}_cpu_steps_per_s']:.0f} steps/s)")
+        print(f"the compiled Newmark loop alone, timed between those runs (the bound of the "
+              f"marginal rate): {out['newmark_loop_alongside_steps_per_s']:.0f} steps/s")
         print(f"fixed cost of a case in a chunk {out['chunk_fixed_cost_s']:.3f} s")
     for r in out["scale"]["runs"]:
         runs = ", ".join(f"{t:.1f}" for t in r["runs_s"])
