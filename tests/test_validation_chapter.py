@@ -8,6 +8,7 @@ rate is that rate.
 """
 
 import ast
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +18,7 @@ import xarray as xr
 from elastokin.io.netcdf import read_dataset, write_dataset
 from elastokin.model.settings import read_settings
 from elastokin.present.validation_figures import equation_tolerances
+from elastokin.solve.case import ModelValidityWarning
 from elastokin.validation import convergence as cv
 from elastokin.validation import crosscheck as cc
 from elastokin.validation import opensees_model as vm
@@ -247,7 +249,11 @@ def test_the_equation_tolerance_follows_the_newmark_amplification_of_round_off()
     for radius, slender in ((0.002, True), (0.02, False)):
         case = elastokin.load_case("config/reference.yaml", [
             "trajectory.duration=0.2", f"section.radius={radius}", "modal.n_instants=3"])
-        ds = to_dataset(case, elastokin.simulate(case))
+        # the slender links sag far beyond a linear model's range, and the solver says so
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", ModelValidityWarning)
+            ds = to_dataset(case, elastokin.simulate(case))
+        assert any(issubclass(w.category, ModelValidityWarning) for w in caught) == slender
         row = cv.balance_summary([ds], ["x"]).isel(case=0)
         residual, kappa = float(row["max_equation_residual"]), float(row["newmark_amplification"])
         assert 1.0 < residual / (eps * kappa) < 100.0
