@@ -14,7 +14,12 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from elastokin.present.report.pdf import plain_rgb_idat, png_pass_through, write_pdf
+from elastokin.present.report.pdf import (
+    PNG_SIGNATURE,
+    plain_rgb_idat,
+    png_pass_through,
+    write_pdf,
+)
 
 weasyprint = pytest.importorskip("weasyprint")
 from weasyprint.images import RasterImage
@@ -43,12 +48,21 @@ def _rgb(height=37, width=53, seed=0) -> Image.Image:
     return Image.fromarray(pixels, mode="RGB")
 
 
+def _png_of(ihdr: bytes, *idat: bytes) -> bytes:
+    """A PNG file of the IHDR data ``ihdr`` and the IDAT chunks ``idat``."""
+    return (PNG_SIGNATURE + _chunk(b"IHDR", ihdr) + b"".join(_chunk(b"IDAT", d) for d in idat)
+            + _chunk(b"IEND", b""))
+
+
+def _ihdr(png: bytes) -> bytes:
+    """The IHDR data of a PNG that Pillow wrote (its first chunk)."""
+    return png[16:29]
+
+
 def _as_png_again(idat: bytes, width: int, height: int) -> Image.Image:
     """What a PDF reader decodes from the embedded stream: the same bytes under a PNG header."""
-    header = struct.pack("!IIBBBBB", width, height, 8, 2, 0, 0, 0)
-    data = (b"\x89PNG\r\n\x1a\n" + _chunk(b"IHDR", header) + _chunk(b"IDAT", idat)
-            + _chunk(b"IEND", b""))
-    return Image.open(io.BytesIO(data))
+    ihdr = struct.pack("!IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    return Image.open(io.BytesIO(_png_of(ihdr, idat)))
 
 
 def test_a_figure_written_by_pillow_embeds_the_bytes_weasyprint_would_make(tmp_path):
@@ -78,20 +92,17 @@ def test_the_embedded_data_decodes_to_the_images_pixels(compress_level):
 def test_idat_split_over_several_chunks_is_joined():
     image = _rgb(height=200, width=300)
     data = _png(image)
-    stream = zlib.decompress(plain_rgb_idat(data))
+    idat = plain_rgb_idat(data)
     # 200 rows of 1 filter byte and 300 RGB pixels
-    assert len(stream) == 200 * (1 + 3 * 300)
-    pieces = [plain_rgb_idat(data)[i:i + 1000] for i in range(0, len(plain_rgb_idat(data)), 1000)]
-    header = data[8:8 + 25]
-    split = (b"\x89PNG\r\n\x1a\n" + header + b"".join(_chunk(b"IDAT", p) for p in pieces)
-             + _chunk(b"IEND", b""))
-    assert plain_rgb_idat(split) == plain_rgb_idat(data)
+    assert len(zlib.decompress(idat)) == 200 * (1 + 3 * 300)
+    pieces = [idat[i:i + 1000] for i in range(0, len(idat), 1000)]
+    assert plain_rgb_idat(_png_of(_ihdr(data), *pieces)) == idat
 
 
 def _with_ihdr_byte(data: bytes, index: int, value: int) -> bytes:
-    ihdr = bytearray(data[16:29])
+    ihdr = bytearray(_ihdr(data))
     ihdr[index] = value
-    return data[:8] + _chunk(b"IHDR", bytes(ihdr)) + data[33:]
+    return PNG_SIGNATURE + _chunk(b"IHDR", bytes(ihdr)) + data[33:]
 
 
 @pytest.mark.parametrize("make", [

@@ -67,12 +67,10 @@ def png_pass_through():
         return
 
     def png_data(pillow_image):
+        # plain_rgb_idat checks the bytes themselves, whatever Pillow took them for
         fp = getattr(pillow_image, "fp", None)
-        if pillow_image.format == "PNG" and isinstance(fp, io.BytesIO):
-            idat = plain_rgb_idat(fp.getvalue())
-            if idat is not None:
-                return idat
-        return original.__func__(pillow_image)
+        idat = plain_rgb_idat(fp.getvalue()) if isinstance(fp, io.BytesIO) else None
+        return original.__func__(pillow_image) if idat is None else idat
 
     RasterImage._get_png_data = staticmethod(png_data)
     try:
