@@ -139,7 +139,7 @@ def test_balances_read_the_same_from_indicators_only(chunk):
     without = [read_dataset(p) for p in full]
     for ds in without:
         del ds.attrs["newmark_beta"]
-    xr.testing.assert_identical(balance_summary(without, names), balance_summary(full, names))
+    _assert_identical_but_when(balance_summary(without, names), balance_summary(full, names))
 
 
 def test_the_cache_keeps_finished_cases_when_one_case_fails(tmp_path):
@@ -232,6 +232,14 @@ def _without_history(ds):
     return ds.assign_attrs(history="", created="")
 
 
+def _assert_identical_but_when(a, b):
+    """Two datasets made alike, maybe a second apart: identical but for their creation stamp,
+    which their histories also begin with."""
+    assert a.attrs["history"].replace(a.attrs["created"], b.attrs["created"]) \
+        == b.attrs["history"]
+    xr.testing.assert_identical(_without_history(a), _without_history(b))
+
+
 def test_a_chunks_summary_holds_each_cases_indicators(chunk):
     # the indicators-only case files are the summary's datasets, exactly; a full case file
     # gives them by case_indicators (the definition), up to the time it was reduced
@@ -261,8 +269,8 @@ def test_a_sweep_and_the_balances_from_summaries_equal_those_from_case_files(chu
                 for source in (files, summary))
         xr.testing.assert_identical(_without_history(a), _without_history(b))
         pd.testing.assert_frame_equal(indicator_table(a, "grid"), indicator_table(b, "grid"))
-        xr.testing.assert_identical(balance_summary(paths, names),
-                                    balance_summary([summary[n] for n in names], names))
+        _assert_identical_but_when(balance_summary(paths, names),
+                                   balance_summary([summary[n] for n in names], names))
 
 
 def test_a_chunk_taken_from_the_cache_writes_the_same_summary(tmp_path):
