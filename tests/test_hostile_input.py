@@ -128,7 +128,26 @@ CORPUS = [
     ("modes time negative", ["modes", "{ref}", "--time", "-1"], None, "--time: expected instants"),
     ("modes time nan", ["modes", "{ref}", "--time", "nan"], None, "--time: expected instants"),
     ("modes time beyond", ["modes", "{ref}", "--time", "1e9"], None, "--time: expected instants"),
-    # ---- 5. the output path, checked before the solve ---------------------------------------
+    # ---- 5. numbers beyond double precision (valid one by one, overflowing together) --------
+    ("mass at the largest float", _run("platform.mass=1e308"), None, "platform.mass: 1e+308"),
+    ("mass overflowing the energies", _run("platform.mass=1e100"), None,
+     "platform.mass: 1e+100 (the case's number of most extreme magnitude) makes its static"),
+    ("gravity at the largest float", _run("gravity=[1e308, 0, -9.81]"), None, "gravity.0: 1e+308"),
+    ("circle at 1e100 rad/s", _run("trajectory.circle.angular_rate=1e100"), None,
+     "trajectory.circle.angular_rate: 1e+100"),
+    ("inertia at 1e300", _run("platform.inertia_per_mass=[[1e300,0,0],[0,1e300,0],[0,0,1e300]]"),
+     None, "makes its mass matrix"),
+    ("links of density 1e300", _run(
+        "materials.custom.dense={density: 1e300, youngs_modulus: 2e11, shear_modulus: 8e10, "
+        "poisson_ratio: 0.25}", "materials.links=dense"), None,
+     "materials.custom.dense.density: 1e+300"),
+    ("links of modulus 1e-300", _run(
+        "materials.custom.soft={density: 7800, youngs_modulus: 1e-300, shear_modulus: 4e-290, "
+        "poisson_ratio: 0.25}", "materials.links=soft"), None,
+     "materials.custom.soft.youngs_modulus: 1e-300"),
+    ("modes of a mass at the largest float", ["modes", "{ref}", "--set", "platform.mass=1e308"],
+     None, "platform.mass: 1e+308"),
+    # ---- 6. the output path, checked before the solve ---------------------------------------
     ("output is a directory", ["run", "{ref}", "-o", "{tmp}"], None, "-o: "),
     ("output parent missing", ["run", "{ref}", "-o", "{tmp}/no/such/dir/x.nc"], None,
      "-o: the folder"),

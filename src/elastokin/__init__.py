@@ -23,10 +23,17 @@ The names below are imported when first used, so ``import elastokin`` stays ligh
 import logging
 
 from ._version import __version__
-from .errors import ConfigError, ElastokinError, SingularConfigurationError, WorkspaceError
+from .errors import (
+    ConfigError,
+    ElastokinError,
+    NumericalRangeError,
+    SingularConfigurationError,
+    WorkspaceError,
+)
 
 __all__ = [
-    "Case", "ConfigError", "ElastokinError", "SingularConfigurationError", "WorkspaceError",
+    "Case", "ConfigError", "ElastokinError", "NumericalRangeError", "SingularConfigurationError",
+    "WorkspaceError",
     "__version__", "build_case", "load_case", "run", "run_study", "simulate",
 ]
 

@@ -176,36 +176,37 @@ def _modes(args) -> None:
                                  f"pose), got {len(args.time)}")
     if args.n_modes is not None and args.n_modes < 1:
         raise ElastokinError(f"--n-modes: expected a number of modes >= 1, got {args.n_modes}")
+    # the warnings of the work are told once it has succeeded; an error is told alone
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         case = load_case(args.config, args.overrides)
+        n_modes = args.n_modes or case.modal.n_modes
+        times = np.asarray(args.time, float)
+        bad = times[~np.isfinite(times) | (times < 0) | (times > case.trajectory.duration)]
+        if bad.size:
+            raise ElastokinError(f"--time: expected instants in [0, "
+                                 f"{case.trajectory.duration:g}] s, got {bad[0]:g}")
+        structures = instantaneous_structures(case, times)
+        assembler = structures[2]
+        if not 1 <= n_modes <= assembler.n_dof:
+            raise ElastokinError(f"--n-modes: expected 1…{assembler.n_dof}, got {n_modes}")
+        written = []
+        if args.output is None and args.vtk is None:
+            with phase(f"{case.name}: {n_modes} modes at {len(times)} instants"):
+                freq = frequencies_at(assembler, range(len(times)), n_modes, times)
+        else:
+            with phase(f"{case.name}: {n_modes} modes and their shapes at {len(times)} instants"):
+                ds = to_modes_dataset(case, modal_analysis(case, times, n_modes, structures))
+            freq = ds["natural_frequency"].values
     _warn(caught)
-    n_modes = args.n_modes or case.modal.n_modes
-    times = np.asarray(args.time, float)
-    bad = times[~np.isfinite(times) | (times < 0) | (times > case.trajectory.duration)]
-    if bad.size:
-        raise ElastokinError(f"--time: expected instants in [0, {case.trajectory.duration:g}] s, "
-                             f"got {bad[0]:g}")
-    structures = instantaneous_structures(case, times)
-    assembler = structures[2]
-    if not 1 <= n_modes <= assembler.n_dof:
-        raise ElastokinError(f"--n-modes: expected 1…{assembler.n_dof}, got {n_modes}")
-    written = []
-    if args.output is None and args.vtk is None:
-        with phase(f"{case.name}: {n_modes} modes at {len(times)} instants"):
-            freq = frequencies_at(assembler, range(len(times)), n_modes, times)
-    else:
-        with phase(f"{case.name}: {n_modes} modes and their shapes at {len(times)} instants"):
-            ds = to_modes_dataset(case, modal_analysis(case, times, n_modes, structures))
-        freq = ds["natural_frequency"].values
-        if args.output is not None:
-            with phase(f"{case.name}: writing {args.output}"):
-                written.append(write_dataset(ds, args.output))
-        if args.vtk is not None:
-            from .present.vtk import write_vtk
+    if args.output is not None:
+        with phase(f"{case.name}: writing {args.output}"):
+            written.append(write_dataset(ds, args.output))
+    if args.vtk is not None:
+        from .present.vtk import write_vtk
 
-            with phase(f"{case.name}: writing {args.vtk}"):
-                written.append(write_vtk(ds, args.vtk))
+        with phase(f"{case.name}: writing {args.vtk}"):
+            written.append(write_vtk(ds, args.vtk))
     if args.quiet:
         return
     print(f"natural frequencies of {case.name!r}, Hz ({assembler.n_dof} DOF)")

@@ -28,3 +28,7 @@ class OutputPathError(ElastokinError, OSError):
 
 class ConfigWarning(UserWarning):
     """A configuration that is valid but unusual (e.g. a material whose G, E and ν disagree)."""
+
+
+class NumericalRangeError(ElastokinError, ArithmeticError):
+    """A case whose numbers leave the range of double precision (its results would overflow)."""

@@ -277,7 +277,8 @@ def _format_bytes(n: float) -> str:
 def _check_resources(settings: dict, n_steps: int) -> None:
     limits = {**DEFAULT_LIMITS, **(settings.get("limits") or {})}
     memory, seconds = estimate_resources(settings, n_steps)
-    what = (f"{n_steps} steps × {settings['discretization']['elements_per_link']} elements a "
+    steps = f"{n_steps}" if n_steps < 1e9 else f"{n_steps:.3g}"
+    what = (f"{steps} steps × {settings['discretization']['elements_per_link']} elements a "
             "link")
     if memory > limits["max_memory_gib"] * (1 << 30):
         raise ConfigError(f"limits.max_memory_gib: the case needs an estimated "

@@ -30,6 +30,7 @@ from ..model.spatial import cross
 from .marching import beside, march
 from .modal import UncoupledBlocks, natural_frequencies
 from .newmark import EnergyBalance, Rayleigh, initial_acceleration
+from .ranges import check_finite_results, check_range
 
 
 @dataclass(frozen=True, eq=False)
@@ -168,6 +169,11 @@ def buckling_ratio(case: Case, least_axial_strain: np.ndarray, exposed_length: n
     return compression / critical
 
 
+def _percent(fraction: float) -> str:
+    """``fraction`` in per cent, whole below 10,000 %, in three digits above."""
+    return f"{100 * fraction:.0f}%" if fraction < 100 else f"{100 * fraction:.3g}%"
+
+
 def validity_warnings(case: Case, displacement, exposed_length, ratio, time) -> list[str]:
     """Warnings where the linear model is used outside its assumptions."""
     notes = []
@@ -175,7 +181,7 @@ def validity_warnings(case: Case, displacement, exposed_length, ratio, time) -> 
     shortest = exposed_length.min()
     if sag > 0.01 * shortest:
         notes.append(f"small-deformation assumption violated: platform displacement error "
-                     f"{sag:.3g} m is {100 * sag / shortest:.0f}% of the shortest exposed link "
+                     f"{sag:.3g} m is {_percent(sag / shortest)} of the shortest exposed link "
                      f"({shortest:.3g} m); linear KED results are not physical")
     k, m = np.unravel_index(np.argmax(ratio), ratio.shape)
     if ratio[k, m] > 0.5:
@@ -237,6 +243,7 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
                 checked.result()
                 raise
             workspace = checked.result()
+            check_range(case.settings, assembler, poses, 0, "t = 0 s")
 
         n_modes = case.modal.n_modes
         if n_modes > assembler.n_dof:
@@ -274,6 +281,15 @@ def simulate(case: Case, progress: Callable[[int], None] | None = None, threads:
         freq = modes.result()
         actuator, constraint = rigid.result()
     history, balance, sigma = path.platform, path.balance, path.equivalent_stress
+    check_finite_results(case.settings, time, {
+        "platform displacement error": history.displacement[:, :6],
+        "platform velocity error": history.velocity[:, :6],
+        "platform acceleration error": history.acceleration[:, :6],
+        "equivalent stress": sigma, "actuator force": actuator,
+        "constraint force": constraint, "least axial strain": path.least_axial_strain,
+        **{f"energy balance ({name})": getattr(balance, name)
+           for name in EnergyBalance.__dataclass_fields__}})
+    check_finite_results(case.settings, time[instants], {"natural frequencies": freq})
     ratio = buckling_ratio(case, path.least_axial_strain, kin.length - mech.cylinder_length)
     notes = validity_warnings(case, history.displacement, kin.length - mech.cylinder_length,
                               ratio, time)

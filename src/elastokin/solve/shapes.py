@@ -37,6 +37,7 @@ from ..model.motion import limb_kinematics, nominal_motion
 from .case import build_assembler
 from .dataset import CONVENTIONS
 from .modal import UncoupledBlocks, natural_frequencies
+from .ranges import check_range
 
 NORMALISATION = (
     "each mode scaled so that the point of the robot that moves most (a link station or the "
@@ -64,7 +65,9 @@ def instantaneous_structures(case: Case, times) -> tuple:
     (s), refused outside the workspace."""
     poses = nominal_motion(case, np.atleast_1d(np.asarray(times, float)))
     kin = limb_kinematics(case, poses)[0]
-    return poses, kin, build_assembler(case, poses, kin)
+    assembler = build_assembler(case, poses, kin)
+    check_range(case.settings, assembler, poses, 0, f"t = {poses.time[0]:.4g} s")
+    return poses, kin, assembler
 
 
 def modal_analysis(case: Case, times, n_modes: int, structures: tuple | None = None

@@ -33,6 +33,7 @@ from ..model.config import Case
 from ..model.trajectory import constant_pose, rotation_matrix
 from ..quantities import AXES, COMPONENTS
 from .case import build_assembler, frequencies_at, stress_parameters
+from .ranges import check_range
 from .stress import stress_history
 
 MASK_REASONS = ("", "outside the stroke", "off the R-P-S plane", "near a singularity")
@@ -108,6 +109,7 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
         sub = poses.at(ok)
         sub_kin = kinematics.inverse_kinematics(sub, mech.base_points, mech.platform_points)
         asm = build_assembler(case, sub, sub_kin)
+        check_range(case.settings, asm, sub, 0, "the map's first pose")
         loads = asm.loads()
         U = np.zeros((len(ok), asm.n_dof))
         for j, k in enumerate(ok):
