@@ -13,6 +13,8 @@ import xarray as xr
 import yaml
 
 from elastokin import ConfigError
+from elastokin.model.config import validate_settings
+from elastokin.model.settings import read_settings
 from elastokin.provenance import source_digest
 from elastokin.quantities import format_quantity
 from elastokin.study.checks import Check, Claim, trend
@@ -88,6 +90,17 @@ def test_case_names_are_clean_and_sorted():
     assert format_value(True) == "true"
     with pytest.raises(ConfigError, match="file name"):
         format_value("steel/copper")
+    with pytest.raises(ConfigError, match="file name"):
+        format_value("steel+copper")          # the case schema's name holds no '+'
+
+
+def test_a_sweep_of_large_numbers_makes_valid_case_names():
+    # a Young's modulus written 2.06e+11 by Python made a case name that the case schema's
+    # name pattern (no '+') refused
+    name = case_name({"materials.custom.x.youngs_modulus": 2.06e11})
+    assert name == "materials_custom_x_youngs_modulus-2.06e11"
+    validate_settings({**read_settings(CONFIG / "reference.yaml"), "name": name})
+    assert len({format_value(v) for v in (1e11, 1e-11, 1.0, 11.0)}) == 4
 
 
 def test_reference_study_computes_every_case_once():

@@ -5,10 +5,13 @@ file."""
 from __future__ import annotations
 
 import json
+import re
 from typing import Any
 
 from ..errors import ConfigError
-from .figures import NAME
+
+#: What a case name may hold: the case schema's ``name`` (it becomes a file name).
+CASE_NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
 
 BASE = "base"
 """Name of the base case."""
@@ -21,21 +24,24 @@ def _override(key: str, value) -> str:
 
 
 def format_value(value) -> str:
-    """A parameter value as it appears in a case name: numbers to 6 significant digits.
+    """A parameter value as it appears in a case name: numbers to 6 significant digits, a
+    positive exponent without its sign (a case name holds no '+').
 
     >>> format_value(26.28), format_value(0.016), format_value(0.30000000000000004), format_value(5)
     ('26.28', '0.016', '0.3', '5')
+    >>> format_value(2.06e11), format_value(5e-05)
+    ('2.06e11', '5e-05')
     """
     if isinstance(value, bool):
         return str(value).lower()
     if isinstance(value, int):
         return str(value)
     if isinstance(value, float):
-        return f"{value:.6g}"
+        return f"{value:.6g}".replace("e+", "e")
     text = str(value)
-    if not NAME.match(text):
+    if not CASE_NAME.match(text):
         raise ConfigError(f"sweep value {value!r}: expected a number or a name of letters, "
-                          "digits, '_', '.', '+', '-' (it becomes part of a file name)")
+                          "digits, '_', '.', '-' (it becomes part of a file name)")
     return text
 
 
