@@ -125,3 +125,40 @@ def test_the_study_passes_the_orientation_to_the_map():
                                "orientation": [0.1, 0.0, 1.5707963267948966]}
     study = build_study(config, root / "config")
     assert study.workspace["orientation"] == [0.1, 0.0, 1.5707963267948966]
+
+
+@pytest.mark.parametrize("x_range, why", [
+    ([880.0, 960.0], "outside the stroke"),        # the grid in millimetres
+    ([5.0, 6.0], "outside the stroke"),            # beside the robot
+])
+def test_a_study_whose_map_reaches_no_pose_is_refused_before_any_job(x_range, why):
+    from pathlib import Path
+
+    from elastokin.errors import ConfigError
+    from elastokin.model.settings import read_settings
+    from elastokin.study.spec import build_study
+
+    root = Path(__file__).parents[1]
+    config = read_settings(root / "config" / "tiny.yaml")
+    config["workspace_map"] = {"x": {"range": x_range, "n": 3},
+                               "y": {"range": [-0.19, -0.11], "n": 3}}
+    with pytest.raises(ConfigError) as info:
+        build_study(config, root / "config")
+    message = str(info.value)
+    assert message.startswith("workspace_map: none of its 9 poses")
+    assert f"(9 {why})" in message
+    config["workspace_map"]["x"]["range"] = [0.88, x_range[0]]    # one row in reach: a map
+    assert build_study(config, root / "config").workspace is not None
+
+
+def test_a_map_of_a_horizontal_revolute_axis_names_the_key(reference):
+    from dataclasses import replace
+
+    from elastokin.errors import ConfigError
+    from elastokin.model.grid import grid_poses
+
+    limbs = list(reference.mechanism.limbs)
+    limbs[0] = replace(limbs[0], revolute_axis=np.array([1.0, 0.0, 0.0]))
+    case = replace(reference, mechanism=replace(reference.mechanism, limbs=tuple(limbs)))
+    with pytest.raises(ConfigError, match=r"^mechanism\.limbs\.0\.revolute_axis: .* z component"):
+        grid_poses(case, [0.9], [-0.15])

@@ -21,65 +21,18 @@ A pose outside the stroke, off an R-P-S plane or too ill-conditioned is masked w
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 import xarray as xr
 
 from ..io.netcdf import global_attributes
 from ..io.pools import POOL_OPTIONS, one_thread_per_worker
-from ..model import kinematics, limits
+from ..model import kinematics
 from ..model.config import Case
-from ..model.trajectory import constant_pose, rotation_matrix
+from ..model.grid import MASK_REASONS, grid_poses, pose_masks
 from ..quantities import AXES, COMPONENTS
 from .case import build_assembler, frequencies_at, stress_parameters
 from .ranges import check_range
 from .stress import stress_history
-
-MASK_REASONS = ("", "outside the stroke", "off the R-P-S plane", "near a singularity")
-"""The values of ``mask``: empty for a pose that is analysed."""
-
-
-def grid_poses(case: Case, x, y, orientation=None):
-    """The poses of a grid of platform positions (x, y) in the fixed frame, at rest: B's
-    height from the R-P-S constraint of the first R-P-S limb. Returns (PoseHistory over the
-    flattened grid, z (len(x), len(y)))."""
-    mech = case.mechanism
-    if orientation is None:
-        p = case.trajectory.parameters
-        orientation = p.get("orientation", p.get("start_orientation", (0.0, 0.0, 0.0)))
-    X, Y = np.meshgrid(np.asarray(x, float), np.asarray(y, float), indexing="ij")
-    n = X.size
-    position = np.stack([X.ravel(), Y.ravel(), np.zeros(n)], axis=1)
-    if mech.revolute_limbs:
-        k, axis = next(iter(mech.revolute_limbs.items()))
-        axis = np.asarray(axis, float)
-        if abs(axis[2]) < 1e-9:
-            raise ValueError(f"workspace maps solve B's height from the plane of an R-P-S "
-                             f"limb: expected a revolute axis with a z component, got {axis}")
-        # n·(p + R b_k − A_k) = 0 solved for B's z, the same orientation at every pose
-        arm = rotation_matrix(orientation) @ mech.platform_points[k]
-        position[:, 2] = (axis @ (mech.base_points[k] - arm) - axis[0] * position[:, 0]
-                          - axis[1] * position[:, 1]) / axis[2]
-    poses = constant_pose(np.zeros(n), (0.0, 0.0, 0.0), orientation)
-    poses = replace(poses, time=np.arange(n, dtype=float), position=position)
-    return poses, position[:, 2].reshape(X.shape)
-
-
-def _masks(case: Case, kin) -> tuple[np.ndarray, np.ndarray]:
-    """Per pose: the index into :data:`MASK_REASONS` (the first limit violated, in the order
-    of :func:`~elastokin.model.limits.check_workspace`) and the condition number."""
-    mech = case.mechanism
-    found = limits.workspace_violations(
-        kin, min_length=mech.min_length, max_length=mech.max_length,
-        rps_limbs=mech.revolute_limbs, plane_tolerance=mech.plane_tolerance,
-        max_condition_number=mech.max_condition_number,
-        characteristic_length=mech.wrench_length_scale)
-    reason = np.zeros(len(kin.time), dtype=int)
-    reason[found.near_singular] = 3
-    reason[found.off_plane.any(axis=1)] = 2
-    reason[found.outside_stroke.any(axis=1)] = 1
-    return reason, found.condition_number
 
 
 def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Dataset:
@@ -97,7 +50,7 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
     mech = case.mechanism
     poses, z = grid_poses(case, x, y, orientation)
     kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
-    reason, cond = _masks(case, kin)
+    reason, cond = pose_masks(case, kin)
     n = len(poses.time)
     disp = np.full((n, 6), np.nan)
     stiff = np.full((n, 6, 6), np.nan)

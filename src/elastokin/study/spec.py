@@ -32,6 +32,7 @@ import numpy as np
 from ..errors import ConfigError, ConfigWarning, WorkspaceError
 from ..io import yamltext
 from ..model.config import build_case
+from ..model.grid import MASK_REASONS, grid_masks
 from ..model.schema import validate_against
 from ..model.settings import apply_overrides, read_settings
 from ..provenance import data_digest
@@ -262,8 +263,9 @@ def _build_study(config: dict, config_dir: str | Path = ".",
                                     [_override(k, v) for k, v in overrides.items()])
     base_settings["name"] = BASE
     motions: set[str] = set()
+    base = build_case(base_settings)
     try:   # the base case itself must be valid, and stay in the workspace
-        _preflight(build_case(base_settings), motions)
+        _preflight(base, motions)
     except WorkspaceError as exc:
         raise ConfigError(f"base case: {exc}") from None
 
@@ -304,6 +306,8 @@ def _build_study(config: dict, config_dir: str | Path = ".",
         sensitivity, sensitivity_cases = _sensitivity_cases(config["sensitivity"], base_settings,
                                                             cases, motions, sample_cache)
     workspace = _workspace_settings(config.get("workspace_map"))
+    if workspace is not None:
+        _check_map_reaches_the_workspace(base, workspace)
     optimisation = None
     if config.get("optimisation"):
         optimisation = optimisation_spec(config["optimisation"], base_settings)
@@ -357,6 +361,20 @@ def _workspace_settings(spec) -> dict | None:
                               f"low < high, got {[low, high]!r}")
         out[axis] = [float(v) for v in np.linspace(low, high, spec[axis].get("n", 21))]
     return out
+
+
+def _check_map_reaches_the_workspace(base, workspace: dict) -> None:
+    """Refuse a workspace map none of whose poses the base case can reach (a grid in
+    millimetres, or beside the robot): its every value would be masked."""
+    reasons = grid_masks(base, workspace["x"], workspace["y"], workspace["orientation"])
+    if (reasons == 0).any():
+        return
+    counts = ", ".join(f"{int((reasons == k).sum())} {why}" for k, why in
+                       enumerate(MASK_REASONS) if k and (reasons == k).any())
+    x, y = workspace["x"], workspace["y"]
+    raise ConfigError(f"workspace_map: none of its {reasons.size} poses (x {x[0]:g} to "
+                      f"{x[-1]:g} m, y {y[0]:g} to {y[-1]:g} m) is in the base case's workspace "
+                      f"({counts}); expected a grid of B's positions around the path, in metres")
 
 
 def load_study(path: str | Path, overrides: dict | None = None) -> Study:
