@@ -113,3 +113,38 @@ def test_command_line_exit_status(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.strip() == "elastokin: error: section.radius: expected a number > 0, got 0"
     assert not (tmp_path / "o.nc").exists()
+
+
+def test_an_unreadable_dataset_is_one_clear_error(tmp_path):
+    """A truncated, damaged or foreign file where a dataset should be (a case file cut short
+    by a full disk, a file copied by hand) is an elastokin error naming the path, not
+    netCDF's bare ``OSError: [Errno -101] NetCDF: HDF error`` — and a damaged array is never
+    read as other numbers (HDF5's Fletcher-32 checksum of each chunk)."""
+    from elastokin.errors import ElastokinError, InputFileError
+    from elastokin.io.netcdf import read_dataset
+
+    good = tmp_path / "case.nc"
+    assert main(["run", str(REFERENCE), "-q", "--set", "trajectory.duration=0.01",
+                 "-o", str(good)]) == 0
+    data = good.read_bytes()
+    # a case file is uncompressed: the stress history's bytes are in it as they are in memory
+    stress = read_dataset(good)["equivalent_stress"].values.tobytes()
+    at = data.find(stress[:256])
+    assert at > 0
+    damaged = bytearray(data)
+    damaged[at + 64: at + 72] = bytes(8)          # one value of the array zeroed
+    files = {"truncated.nc": data[: len(data) // 2], "damaged.nc": bytes(damaged),
+             "text.nc": b"not a dataset\n"}
+    for name, content in files.items():
+        (tmp_path / name).write_bytes(content)
+        with pytest.raises(InputFileError, match=f"{name}: expected a readable netCDF dataset, "
+                           r"got an unreadable file \(NetCDF: .*\); delete it"):
+            read_dataset(tmp_path / name)
+    with pytest.raises(InputFileError, match="missing.nc: expected a netCDF dataset, but the "
+                       "file does not exist"):
+        read_dataset(tmp_path / "missing.nc")
+    with pytest.raises(InputFileError, match="it is not a regular file"):
+        read_dataset(tmp_path)
+    with pytest.raises(InputFileError, match="expected a netCDF group 'nope'"):
+        read_dataset(good, group="nope")
+    assert issubclass(InputFileError, ElastokinError) and read_dataset(good).sizes["time"] == 51

@@ -26,6 +26,10 @@ class OutputPathError(ElastokinError, OSError):
     """An output path that cannot be written: checked before any work is done."""
 
 
+class InputFileError(ElastokinError, OSError):
+    """A file to be read that is missing or unreadable (e.g. a truncated netCDF dataset)."""
+
+
 class ConfigWarning(UserWarning):
     """A configuration that is valid but unusual (e.g. a material whose G, E and ν disagree)."""
 

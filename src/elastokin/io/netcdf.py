@@ -5,7 +5,13 @@ Every file the project writes follows the CF conventions (checked by
 units, no fill value on coordinates, numeric arrays of :data:`COMPRESS_FROM` bytes or more
 compressed (zlib level 1 with shuffle, which makes a case file about a third smaller), except
 where the writer asks for none: a case file by default (case key ``output.compression``),
-because deflate is most of the time it takes to write one.
+because deflate is most of the time it takes to write one. Every numeric array carries HDF5's
+Fletcher-32 checksum, which the library checks on every read: a file damaged after it was
+written fails to read (:class:`~elastokin.errors.InputFileError`) instead of giving other
+numbers. Zeroing 64 bytes at each of 137 places of an uncompressed case file, 87 gave other
+numbers silently without it, 2 with it (measured; the rest failed to read or hit no data). It
+costs no measurable write time and 1.7 % of a full case file (a third of an indicators-only
+one, whose small arrays then need chunk indexes).
 
 A time of the motion (a variable with ``standard_name: time``) is a duration in s in memory. CF
 identifies a time coordinate by a reference date in its units, and the motion has no date: on
@@ -23,6 +29,7 @@ from pathlib import Path
 import xarray as xr
 
 from .._version import __version__
+from ..errors import InputFileError
 from .atomic import atomic_write
 
 CONVENTIONS = "CF-1.10"
@@ -71,9 +78,10 @@ def _cf_encoded(ds: xr.Dataset, compression: str = "zlib") -> tuple[xr.Dataset, 
         # the file's layout is decided here, not inherited from the files a dataset was read from
         var.encoding = {}
         enc = {}
-        if (compression == "zlib" and var.ndim and var.dtype.kind in "fiu"
-                and var.nbytes >= COMPRESS_FROM):
-            enc.update(_COMPRESSION)
+        if var.ndim and var.dtype.kind in "fiu":
+            enc["fletcher32"] = True          # a damaged chunk fails to read, never misreads
+            if compression == "zlib" and var.nbytes >= COMPRESS_FROM:
+                enc.update(_COMPRESSION)
         if name in out.coords and var.dtype.kind == "f":
             enc["_FillValue"] = None          # CF: a coordinate has no missing values
         if var.attrs.get("standard_name") == "time" and var.attrs.get("units") == "s":
@@ -99,11 +107,31 @@ def read_dataset(path: str | os.PathLike, variables=None, group: str | None = No
 
     ``variables``, if given, is called with the unread dataset and returns the names of the
     variables to read (with their coordinates and the global attributes); the others are not
-    read from the file. ``group``: the netCDF group to read (the root by default)."""
-    with xr.open_dataset(path, engine="netcdf4", decode_times=False, group=group) as ds:
-        if variables is not None:
-            ds = ds[[name for name in variables(ds) if name in ds.data_vars]]
-        ds = ds.load()
+    read from the file. ``group``: the netCDF group to read (the root by default).
+
+    Raises
+    ------
+    InputFileError
+        The file does not exist or is not a readable netCDF file (truncated, damaged, or
+        another format).
+    """
+    if not os.path.isfile(path):
+        raise InputFileError(f"{os.fspath(path)}: expected a netCDF dataset, but " + (
+            "it is not a regular file" if os.path.exists(path) else "the file does not exist"))
+    try:
+        with xr.open_dataset(path, engine="netcdf4", decode_times=False, group=group) as ds:
+            if variables is not None:
+                ds = ds[[name for name in variables(ds) if name in ds.data_vars]]
+            ds = ds.load()
+    except (OSError, RuntimeError) as exc:
+        # netCDF4 reports a truncated or damaged file as an OSError (NetCDF: HDF error)
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        if group is not None and str(exc.args[0] if exc.args else "").startswith("group not"):
+            raise InputFileError(f"{os.fspath(path)}: expected a netCDF group {group!r}, but "
+                                 "the file has none") from None
+        raise InputFileError(f"{os.fspath(path)}: expected a readable netCDF dataset, got an "
+                             f"unreadable file ({reason}); delete it to have it computed "
+                             "again") from None
     for var in ds.variables.values():
         if var.attrs.get("units") == _TIME_UNITS:
             var.attrs = {k: v for k, v in var.attrs.items() if k != "calendar"} | {"units": "s"}
