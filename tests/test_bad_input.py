@@ -148,3 +148,21 @@ def test_an_unreadable_dataset_is_one_clear_error(tmp_path):
     with pytest.raises(InputFileError, match="expected a netCDF group 'nope'"):
         read_dataset(good, group="nope")
     assert issubclass(InputFileError, ElastokinError) and read_dataset(good).sizes["time"] == 51
+
+
+def test_the_python_api_refuses_bad_arguments_before_the_work(tmp_path):
+    import elastokin
+    from elastokin.errors import ConfigError, OutputPathError
+
+    # a string is not a list of overrides: it was read character by character ("got 'p'")
+    with pytest.raises(ConfigError, match=r"^overrides: expected a list of 'dotted.key=value' "
+                       r"strings, got 'platform.mass=30' \(str\)$"):
+        elastokin.load_case(REFERENCE, "platform.mass=30")
+    with pytest.raises(ConfigError, match=r"got 3 \(int\)$"):
+        elastokin.load_case(REFERENCE, ["platform.mass=30", 3])
+    # an output that cannot take the file is refused before the simulation, as on the
+    # command line (it ended in an IsADirectoryError after the work)
+    with pytest.raises(OutputPathError, match="^output: .* is a directory"):
+        elastokin.run(REFERENCE, tmp_path)
+    with pytest.raises(OutputPathError, match="is the configuration file itself"):
+        elastokin.run(REFERENCE, REFERENCE)

@@ -160,6 +160,11 @@ def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
     --------
     >>> case = load_case("config/reference.yaml", ["section.radius=0.002"])  # doctest: +SKIP
     """
+    if isinstance(overrides, str) or not all(isinstance(o, str) for o in overrides):
+        given = overrides if isinstance(overrides, str) else next(
+            o for o in overrides if not isinstance(o, str))
+        raise ConfigError(f"overrides: expected a list of 'dotted.key=value' strings, got "
+                          f"{given!r} ({type(given).__name__})")
     return build_case(apply_overrides(read_settings(path), overrides))
 
 

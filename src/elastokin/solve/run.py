@@ -10,6 +10,7 @@ from pathlib import Path
 import xarray as xr
 
 from ..errors import ConfigError
+from ..io.atomic import check_output_path
 from ..io.netcdf import write_dataset
 from ..model.config import Case, build_case, load_case
 from .case import simulate
@@ -21,7 +22,15 @@ def run(case: Case | str | Path, output: str | Path | None = None, progress=None
     and return its dataset; also write it atomically to ``output`` (netCDF) when given.
 
     ``progress``, when given, is called with the number of each completed time step.
+
+    Raises
+    ------
+    OutputPathError
+        ``output`` cannot take a file (checked before the work, so none is lost to it).
     """
+    if output is not None:
+        check_output_path(output, protect=[] if isinstance(case, Case) else [case],
+                          option="output")
     if not isinstance(case, Case):
         case = load_case(case)
     ds = to_dataset(case, simulate(case, progress=progress))
