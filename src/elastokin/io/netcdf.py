@@ -10,8 +10,10 @@ Fletcher-32 checksum, which the library checks on every read: a file damaged aft
 written fails to read (:class:`~elastokin.errors.InputFileError`) instead of giving other
 numbers. Zeroing 64 bytes at each of 137 places of an uncompressed case file, 87 gave other
 numbers silently without it, 2 with it (measured; the rest failed to read or hit no data). It
-costs no measurable write time and 1.7 % of a full case file (a third of an indicators-only
-one, whose small arrays then need chunk indexes).
+costs a full case file (5,000 steps) about 6 ms of its 39 ms write and 4 ms of its 33 ms read,
+16 ms of the 109 ms of a compressed write (medians of 12 and 6, in turn), and 1.7 % of its
+size; an indicators-only case grows by a third (35 to 47 kB), its small arrays then needing
+chunk indexes.
 
 A time of the motion (a variable with ``standard_name: time``) is a duration in s in memory. CF
 identifies a time coordinate by a reference date in its units, and the motion has no date: on
