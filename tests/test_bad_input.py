@@ -166,3 +166,25 @@ def test_the_python_api_refuses_bad_arguments_before_the_work(tmp_path):
         elastokin.run(REFERENCE, tmp_path)
     with pytest.raises(OutputPathError, match="is the configuration file itself"):
         elastokin.run(REFERENCE, REFERENCE)
+
+
+def test_netcdf_errors_reported_as_attribute_errors_are_unreadable_files(tmp_path, monkeypatch):
+    # netCDF4 raises a damaged attribute ("NetCDF: Can't open HDF5 attribute", seen with 4 of
+    # 137 damaged places of a case file) as an AttributeError; any other AttributeError is
+    # a bug to show, not a file to blame
+    import xarray as xr
+
+    from elastokin.errors import InputFileError
+    from elastokin.io.netcdf import read_dataset
+
+    path = tmp_path / "case.nc"
+    path.write_bytes(b"placeholder")
+    for message, expected in (("NetCDF: Can't open HDF5 attribute", InputFileError),
+                              ("'NoneType' object has no attribute 'x'", AttributeError)):
+        def fail(*args, message=message, **kwargs):
+            raise AttributeError(message)
+        monkeypatch.setattr(xr, "open_dataset", fail)
+        with pytest.raises(expected) as info:
+            read_dataset(path)
+        assert (info.type is InputFileError) == (expected is InputFileError)
+        assert message in str(info.value)

@@ -125,8 +125,11 @@ def read_dataset(path: str | os.PathLike, variables=None, group: str | None = No
             if variables is not None:
                 ds = ds[[name for name in variables(ds) if name in ds.data_vars]]
             ds = ds.load()
-    except (OSError, RuntimeError) as exc:
-        # netCDF4 reports a truncated or damaged file as an OSError (NetCDF: HDF error)
+    except (OSError, RuntimeError, AttributeError) as exc:
+        # netCDF4 reports a truncated or damaged file as an OSError (NetCDF: HDF error), and
+        # damaged attributes as an AttributeError (NetCDF: Can't open HDF5 attribute)
+        if isinstance(exc, AttributeError) and not str(exc).startswith("NetCDF:"):
+            raise
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
         if group is not None and str(exc.args[0] if exc.args else "").startswith("group not"):
             raise InputFileError(f"{os.fspath(path)}: expected a netCDF group {group!r}, but "
