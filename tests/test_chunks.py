@@ -149,7 +149,7 @@ def test_the_cache_keeps_finished_cases_when_one_case_fails(tmp_path):
                                                           "max_length": 0.95}}
     outputs = [tmp_path / "cases" / f"{s['name']}.nc" for s in (settings[0], bad, settings[1])]
     lines = []
-    with pytest.raises(WorkspaceError):
+    with pytest.raises(WorkspaceError, match="^refused: "):     # the failed case's name first
         run_chunk([settings[0], bad, settings[1]], outputs, cache=tmp_path / "cache",
                   log=lines.append)
     assert outputs[0].is_file() and outputs[2].is_file() and not outputs[1].exists()
@@ -289,3 +289,23 @@ def test_a_chunk_taken_from_the_cache_writes_the_same_summary(tmp_path):
     assert list(first) == list(again) == list(study.cases)
     for name in first:
         xr.testing.assert_identical(_without_history(first[name]), _without_history(again[name]))
+
+
+def test_a_job_stops_on_bad_input_with_one_line_and_status_1(tmp_path, capfd):
+    # a workflow job (elastokin.io.log.logged): the error's one line in the job's log and on
+    # its stderr, exit status 1, and no traceback of the job's script; any other error keeps
+    # its traceback
+    from elastokin.errors import ConfigError
+    from elastokin.io.log import logged
+
+    log = tmp_path / "logs" / "job.log"
+    with pytest.raises(SystemExit) as info, logged(log):
+        print("working")
+        raise ConfigError("section.radius: expected a number > 0, got -1")
+    line = "elastokin: error: section.radius: expected a number > 0, got -1"
+    assert info.value.code == 1
+    assert log.read_text().splitlines() == ["working", line]
+    assert capfd.readouterr().err.strip() == line
+    with pytest.raises(ZeroDivisionError), logged(log):
+        print(1 / 0)
+    assert "Traceback" in log.read_text() and "ZeroDivisionError" in log.read_text()

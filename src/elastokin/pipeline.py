@@ -122,7 +122,7 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
                 ds = run(case)
         except ElastokinError as exc:
             log(f"elastokin: error: {name}: {exc}")
-            failed.append(exc)
+            failed.append((name, exc))
             continue
         for message in dict.fromkeys(str(w.message) for w in caught):
             if message not in said:        # a warning that every case shares, said once
@@ -140,7 +140,10 @@ def run_chunk(settings: list[dict], outputs: list, indicators_only: list[bool] |
             _link(output, _cached(Path(cache), name, key))
         log(f"{line} -> {output}{' (indicators)' if reduce else ''}")
     if failed:
-        raise failed[0]
+        name, exc = failed[0]
+        others = (f" (and {len(failed) - 1} other case{'s' * (len(failed) > 2)} of the chunk: "
+                  "see its log)" if len(failed) > 1 else "")
+        raise type(exc)(f"{name}: {exc}{others}") from exc
     if summary is not None:
         write_summary(reduced, summary, f"elastokin summary of {len(reduced)} cases")
     return written

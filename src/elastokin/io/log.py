@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import sys
 import time
 import traceback
 from pathlib import Path
@@ -30,13 +31,17 @@ def phase(name: str, log: logging.Logger = logger):
 
 @contextlib.contextmanager
 def logged(path: str | Path | None):
-    """Send stdout, stderr and the package's INFO log to ``path`` (a job's log); an elastokin
-    error is written there as one line ``elastokin: error: …`` before it is re-raised, any other
-    error with its traceback."""
+    """Send stdout, stderr and the package's INFO log to ``path`` (a job's log).
+
+    An elastokin error (bad input: the message says what to change) is written there and to
+    the job's own stderr as one line ``elastokin: error: …``, and the job exits with status 1
+    (``SystemExit``), so that the workflow shows that line and not a traceback of the job's
+    script. Any other error is written with its traceback and re-raised."""
     if path is None:
         yield
         return
     Path(path).parent.mkdir(parents=True, exist_ok=True)
+    line = None
     with open(path, "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
         handler = logging.StreamHandler(log)
         handler.setFormatter(logging.Formatter("%(asctime)s %(message)s", "%H:%M:%S"))
@@ -46,11 +51,14 @@ def logged(path: str | Path | None):
         try:
             yield
         except ElastokinError as exc:
-            print(f"elastokin: error: {exc}", file=log)
-            raise
+            line = f"elastokin: error: {exc}"
+            print(line, file=log)
         except BaseException:
             traceback.print_exc(file=log)
             raise
         finally:
             logger.removeHandler(handler)
             logger.setLevel(level)
+    if line is not None:
+        print(line, file=sys.stderr)         # the job's stderr again, outside the redirection
+        raise SystemExit(1)
