@@ -168,7 +168,8 @@ def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
     return build_case(apply_overrides(read_settings(path), overrides))
 
 
-def _material(settings: dict, role: str) -> Material:
+def _material(settings: dict, role: str, key: str | None = None) -> Material:
+    """The material named at ``materials.<role>`` (or at ``key``, named in the message)."""
     name = settings["materials"][role]
     custom = settings["materials"].get("custom", {})
     if name in custom:
@@ -176,7 +177,8 @@ def _material(settings: dict, role: str) -> Material:
     known = builtin_materials()
     if name not in known:
         choices = ", ".join(sorted({*known, *custom}))
-        raise ConfigError(f"materials.{role}: unknown material {name!r}; expected one of: {choices}")
+        raise ConfigError(f"{key or f'materials.{role}'}: unknown material {name!r}; expected "
+                          f"one of: {choices}")
     return known[name]
 
 
@@ -349,7 +351,8 @@ def build_case(settings: dict, *, schema_checked: bool = False) -> Case:
     platform_material = _material(settings, "platform")
     reference_name = platform_settings["reference_material"]
     reference_material = _material({"materials": {**settings["materials"],
-                                                  "reference": reference_name}}, "reference")
+                                                  "reference": reference_name}}, "reference",
+                                   "platform.reference_material")
     mass = platform_settings["mass"] * platform_material.density / reference_material.density
 
     mechanism = Mechanism(

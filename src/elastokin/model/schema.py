@@ -30,6 +30,8 @@ def _describe(error: jsonschema.ValidationError) -> str:
     if rule == "required":
         missing = [k for k in expected if k not in value]
         return f"{key}: missing key {missing[0]!r}"
+    if rule == "const":
+        return f"{key}: expected {expected!r}, got {shown}"
     if rule == "enum":
         return f"{key}: expected one of {', '.join(map(repr, expected))}, got {shown}"
     if rule == "type":
@@ -51,7 +53,11 @@ def _describe(error: jsonschema.ValidationError) -> str:
     if rule in ("oneOf", "anyOf") and error.context:
         # the alternative that came closest: one whose type matched (its error is not a type
         # mismatch), and within it the deepest error, described at its own key
-        matched = [e for e in error.context if e.validator != "type"] or list(error.context)
+        # (a value of the right type that misses a constant alternative, 0 for 'cowper' or
+        # a number, is told against the alternative of its type)
+        matched = ([e for e in error.context if e.validator not in ("type", "const", "enum")]
+                   or [e for e in error.context if e.validator != "type"]
+                   or list(error.context))
         return _describe(max(matched, key=lambda e: len(e.absolute_path)))
     if rule == "minProperties":
         return f"{key}: expected at least {expected} entr{'y' if expected == 1 else 'ies'}, " \
