@@ -12,7 +12,8 @@ import pytest
 import xarray as xr
 import yaml
 
-from elastokin import ConfigError
+import elastokin
+from elastokin import ConfigError, load_case
 from elastokin.model.config import validate_settings
 from elastokin.model.settings import read_settings
 from elastokin.provenance import source_digest
@@ -157,10 +158,32 @@ def test_a_shared_case_is_one_case():
     ({"s": {"parameters": {}, "figures": [{"kind": "errors"}]}}, "needs a sweep with parameters"),
     ({"s": {"parameters": {"platform.mass": [30.0]}, "figures": [{"kind": "pie"}]}},
      "figures.0.kind: expected one of"),
+    # a parameter named like a dimension of the case datasets could not be concatenated
+    ({"s": {"parameters": {"platform.mass": {"values": [30.0], "name": "time"}}}},
+     r"platform.mass.name: 'time' is a dimension of the case datasets"),
+    ({"s": {"parameters": {"platform.mass": {"values": [30.0], "name": "case"}}}},
+     r"'case' is a dimension of the case datasets \(or the sweep's case names\)"),
 ])
 def test_bad_study_configuration_is_refused_with_its_key(sweeps, message):
     with pytest.raises(ConfigError, match=message):
         build_study(base_config(**sweeps))
+
+
+def test_the_case_dimensions_are_those_of_a_case_dataset(tmp_path):
+    # the names a sweep's parameter may not take (elastokin.quantities.CASE_DIMENSIONS), against
+    # a real case with every optional dimension (the centre lines)
+    from elastokin.quantities import CASE_DIMENSIONS
+
+    case = load_case(CONFIG / "reference.yaml", ["trajectory.duration=0.01",
+                                                 "output.centre_line_every=10"])
+    assert set(elastokin.run(case).dims) == set(CASE_DIMENSIONS)
+
+
+def test_a_parameter_named_like_a_case_variable_is_refused_when_the_sweep_is_combined():
+    sweep = one_dim_sweep("platform.mass", "max_equivalent_stress", [30.0, 40.0])
+    with pytest.raises(ConfigError, match="^sweeps.max_equivalent_stress: the parameter name "
+                                          "'max_equivalent_stress' is already a variable"):
+        combine_sweep([fake_case(), fake_case()], sweep)
 
 
 def test_schema_defaults_are_the_package_defaults():

@@ -15,6 +15,10 @@ COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
 AXES = ("x", "y", "z")
 """The fixed-frame axes: the components of a translation and of a small rotation in datasets."""
 
+CASE_DIMENSIONS = ("time", "modal_time", "centre_line_time", "limb", "revolute_limb", "station",
+                   "mode", "axis")
+"""The dimensions of a case dataset: a sweep's parameter may not take one of their names."""
+
 COMPONENT_UNITS = {
     "displacement": ("m", "rad"), "velocity": ("m/s", "rad/s"), "acceleration": ("m/s^2", "rad/s^2")
 }

@@ -15,6 +15,7 @@ from ..model.config import build_case, case_schema
 from ..model.motion import check_motion
 from ..model.schema import valid_at
 from ..model.settings import apply_overrides
+from ..quantities import CASE_DIMENSIONS
 from .names import _MISSING, BASE, _get, _override, case_name, format_value
 
 
@@ -116,6 +117,9 @@ def _parameters(sweep_name: str, spec: dict, mode: str) -> tuple[Parameter, ...]
         name = entry.get("name", key.replace(".", "_"))
         if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
             raise ConfigError(f"{where}.name: expected an identifier, got {name!r}")
+        if name in (*CASE_DIMENSIONS, "case"):
+            raise ConfigError(f"{where}.name: {name!r} is a dimension of the case datasets "
+                              "(or the sweep's case names); expected another name")
         values = tuple(entry["values"])
         for v in values:
             format_value(v)

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from ..errors import ConfigError
 from ..io.netcdf import global_attributes, read_dataset
 from ..io.summaries import layout
 from .indicators import case_indicators, indicator_sources
@@ -46,6 +47,11 @@ def combine_sweep(datasets, sweep: Sweep, histories_max_cases: int | None = None
     if len(datasets) != len(sweep.cases):
         raise ValueError(f"sweep {sweep.name!r}: expected {len(sweep.cases)} datasets, got "
                          f"{len(datasets)}")
+    for name in sweep.keys:
+        if name in datasets[0].variables or name in datasets[0].dims:
+            raise ConfigError(f"sweeps.{sweep.name}: the parameter name {name!r} is already a "
+                              "variable of the case datasets; expected another name (the "
+                              "'name' of its values)")
     # each case's name and properties, coordinates of the sweep
     extras = []
     for name, ds in zip(sweep.cases, datasets):
