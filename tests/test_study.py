@@ -373,6 +373,18 @@ def verdicts(table, sweeps, claims=None):
 MASS_SWEEP = {"platform_mass": {"platform_mass": "platform.mass"}}
 
 
+def test_a_sweep_of_one_case_tests_no_claim_on_its_parameters():
+    # one platform mass: no trend to see. Before, the check said "flat" and the paper's claim 1
+    # (displacement rises with the mass) was "not reproduced", a verdict on nothing
+    table = sweep_table("platform.mass", "platform_mass", [36.28], lambda m: fake_case(
+        displacement=1e-5 * m, velocity=1e-3 / m, acceleration=1e-3 / m,
+        stress=(1e5 * m, 5e4 * m, 1e4 * m), f1=1000 / np.sqrt(m)))
+    r = verdicts(table, MASS_SWEEP)
+    assert r[1].verdict == "not tested"
+    assert all(c.measured.startswith("not tested: the sweep 'platform_mass' has one case")
+               for c in r[1].checks)
+
+
 def test_claims_follow_the_measured_trends():
     def rising(m):
         return 1e-5 * m

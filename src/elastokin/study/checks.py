@@ -324,8 +324,8 @@ def evaluate_check(check: Check, table, sweep_parameters: dict, options: dict) -
     """Evaluate ``check`` on the indicator ``table``: find the sweep that varies its parameters
     and its rows, then run its test (:data:`TESTS`).
 
-    Returns a result that is ``passed=None`` (not tested) when the study has no such sweep or
-    the table no such indicator.
+    Returns a result that is ``passed=None`` (not tested) when the study has no such sweep, the
+    sweep only one case, or the table no such indicator.
     """
     if check.test not in TESTS:
         raise ValueError(f"check.test: unknown test {check.test!r}; expected one of "
@@ -343,4 +343,9 @@ def evaluate_check(check: Check, table, sweep_parameters: dict, options: dict) -
     if rows.empty:
         return CheckResult(check, None, f"not tested: no {_label(check.quantity, check.statistic)}"
                                         " in the indicator table")
+    if check.parameters and rows["case"].nunique() < 2:
+        # one case shows no trend, no extreme and no spread: "flat" or "fails" would be a
+        # verdict on nothing
+        return CheckResult(check, None, f"not tested: the sweep {sweep!r} has one case; a "
+                                        "change with its parameters needs two or more")
     return TESTS[check.test](Rows(check, rows, table, sweep, keys, options, sweep_parameters))
