@@ -160,25 +160,29 @@ def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
     --------
     >>> case = load_case("config/reference.yaml", ["section.radius=0.002"])  # doctest: +SKIP
     """
-    if isinstance(overrides, str) or not all(isinstance(o, str) for o in overrides):
-        given = overrides if isinstance(overrides, str) else next(
-            o for o in overrides if not isinstance(o, str))
+    bad = [overrides] if isinstance(overrides, str) else [
+        o for o in overrides if not isinstance(o, str)]
+    if bad:
         raise ConfigError(f"overrides: expected a list of 'dotted.key=value' strings, got "
-                          f"{given!r} ({type(given).__name__})")
+                          f"{bad[0]!r} ({type(bad[0]).__name__})")
     return build_case(apply_overrides(read_settings(path), overrides))
 
 
-def _material(settings: dict, role: str, key: str | None = None) -> Material:
-    """The material named at ``materials.<role>`` (or at ``key``, named in the message)."""
-    name = settings["materials"][role]
+def _material(settings: dict, role: str) -> Material:
+    """The material named at ``materials.<role>``."""
+    return _material_named(settings, settings["materials"][role], f"materials.{role}")
+
+
+def _material_named(settings: dict, name: str, key: str) -> Material:
+    """The material ``name``, built in or under ``materials.custom``; ``key`` is where it is
+    named, for the message."""
     custom = settings["materials"].get("custom", {})
     if name in custom:
         return Material(name=name, **{"source": "user-defined", **custom[name]})
     known = builtin_materials()
     if name not in known:
         choices = ", ".join(sorted({*known, *custom}))
-        raise ConfigError(f"{key or f'materials.{role}'}: unknown material {name!r}; expected "
-                          f"one of: {choices}")
+        raise ConfigError(f"{key}: unknown material {name!r}; expected one of: {choices}")
     return known[name]
 
 
@@ -349,10 +353,8 @@ def build_case(settings: dict, *, schema_checked: bool = False) -> Case:
         raise ConfigError(f"platform.inertia_per_mass: expected a symmetric positive-definite "
                           f"3x3 matrix, got {platform_settings['inertia_per_mass']!r}")
     platform_material = _material(settings, "platform")
-    reference_name = platform_settings["reference_material"]
-    reference_material = _material({"materials": {**settings["materials"],
-                                                  "reference": reference_name}}, "reference",
-                                   "platform.reference_material")
+    reference_material = _material_named(settings, platform_settings["reference_material"],
+                                         "platform.reference_material")
     mass = platform_settings["mass"] * platform_material.density / reference_material.density
 
     mechanism = Mechanism(

@@ -66,10 +66,16 @@ def pose_masks(case: Case, kin) -> tuple[np.ndarray, np.ndarray]:
     return reason, found.condition_number
 
 
+def grid_kinematics(case: Case, x, y, orientation=None):
+    """(poses, z, limb kinematics) of the grid ``x`` × ``y`` (m): :func:`grid_poses` and the
+    inverse kinematics of its poses."""
+    poses, z = grid_poses(case, x, y, orientation)
+    mech = case.mechanism
+    return poses, z, kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
+
+
 def grid_masks(case: Case, x, y, orientation=None) -> np.ndarray:
     """The mask reason of every pose of the grid ``x`` × ``y`` (m), shape (len(x), len(y)):
     0 where the pose is in the workspace (an index into :data:`MASK_REASONS`)."""
-    poses, z = grid_poses(case, x, y, orientation)
-    mech = case.mechanism
-    kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
+    _, z, kin = grid_kinematics(case, x, y, orientation)
     return pose_masks(case, kin)[0].reshape(z.shape)

@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from ..errors import NumericalRangeError, SingularConfigurationError
+from ..model.settings import _key
 
 #: The largest magnitude a case's matrices, loads and static state may reach: a little below
 #: √(largest float) ≈ 1.3e154, so that their squares and products stay finite.
@@ -28,17 +29,16 @@ def most_extreme_input(settings: dict) -> tuple[str, float] | None:
     """(dotted key, value) of the number in ``settings`` farthest from 1 in magnitude (SI
     units), or None where it holds no non-zero number."""
     best, extreme = None, -1.0
-    stack = [("", settings)]
+    stack = [((), settings)]
     while stack:
-        key, node = stack.pop()
-        if isinstance(node, dict):
-            stack.extend((f"{key}.{k}" if key else str(k), v) for k, v in node.items())
-        elif isinstance(node, list):
-            stack.extend((f"{key}.{i}", v) for i, v in enumerate(node))
+        path, node = stack.pop()
+        if isinstance(node, dict | list):
+            items = node.items() if isinstance(node, dict) else enumerate(node)
+            stack.extend(((*path, k), v) for k, v in items)
         elif isinstance(node, int | float) and not isinstance(node, bool) and node != 0:
             size = abs(math.log10(abs(node)))
             if size > extreme:
-                best, extreme = (key, float(node)), size
+                best, extreme = (_key(path), float(node)), size
     return best
 
 
@@ -87,33 +87,30 @@ def check_range(settings: dict, assembler, poses=None, k: int = 0, where: str = 
     """
     M, K = assembler.banded_matrices(k)
     Q = assembler.load(k)
-    checks = [("mass matrix", lambda: _peak(M.head, M.coupling, M.band), ""),
-              ("stiffness matrix", lambda: _peak(K.head, K.coupling, K.band), ""),
-              ("load vector", lambda: _peak(Q), "")]
+    peaks = [("mass matrix", _peak(M.head, M.coupling, M.band), ""),
+             ("stiffness matrix", _peak(K.head, K.coupling, K.band), ""),
+             ("load vector", _peak(Q), "")]
     if poses is not None:
-        checks += [("nominal acceleration", lambda: _peak(poses.acceleration), " m/s²"),
-                   ("nominal angular acceleration",
-                    lambda: _peak(poses.angular_acceleration, poses.angular_velocity**2),
-                    " rad/s²")]
-    for what, peak_of, unit in checks:
-        peak = peak_of()
-        if not peak <= RANGE:
-            _refuse(settings, what, peak, unit, where)
+        peaks += [("nominal acceleration", _peak(poses.acceleration), " m/s²"),
+                  ("nominal angular acceleration",
+                   _peak(poses.angular_acceleration, poses.angular_velocity**2), " rad/s²")]
+    _refuse_beyond(settings, peaks, where)
     try:
         u = K.solve(Q)
     except SingularConfigurationError:
         return                       # the solver says so itself, with where
-    for what, peak, unit in (("static displacement", _peak(u), ""),
-                             ("static strain energy", abs(0.5 * float(u @ Q)), " J")):
+    _refuse_beyond(settings, [("static displacement", _peak(u), ""),
+                              ("static strain energy", abs(0.5 * float(u @ Q)), " J")], where)
+
+
+def _refuse_beyond(settings: dict, peaks, where: str) -> None:
+    """Refuse the first of ``peaks`` ((what, peak, unit)) beyond :data:`RANGE` or not finite."""
+    for what, peak, unit in peaks:
         if not peak <= RANGE:
-            _refuse(settings, what, peak, unit, where)
-
-
-def _refuse(settings, what, peak, unit, where):
-    at = f" at {where}" if where else ""
-    raise NumericalRangeError(
-        f"{_blame(settings)} makes its {what}{at} {peak:.3g}{unit}; expected matrices, loads "
-        f"and static state below {RANGE:.0e}, so that their squares stay finite")
+            at = f" at {where}" if where else ""
+            raise NumericalRangeError(
+                f"{_blame(settings)} makes its {what}{at} {peak:.3g}{unit}; expected matrices, "
+                f"loads and static state below {RANGE:.0e}, so that their squares stay finite")
 
 
 def check_finite_results(settings: dict, time: np.ndarray, histories: dict) -> None:

@@ -28,7 +28,7 @@ from ..io.netcdf import global_attributes
 from ..io.pools import POOL_OPTIONS, one_thread_per_worker
 from ..model import kinematics
 from ..model.config import Case
-from ..model.grid import MASK_REASONS, grid_poses, pose_masks
+from ..model.grid import MASK_REASONS, grid_kinematics, pose_masks
 from ..quantities import AXES, COMPONENTS
 from .case import build_assembler, frequencies_at, stress_parameters
 from .ranges import check_range
@@ -48,8 +48,7 @@ def workspace_map(case: Case, x, y, orientation=None, n_modes: int = 3) -> xr.Da
         (…, mode), ``peak_static_stress``; NaN where masked.
     """
     mech = case.mechanism
-    poses, z = grid_poses(case, x, y, orientation)
-    kin = kinematics.inverse_kinematics(poses, mech.base_points, mech.platform_points)
+    poses, z, kin = grid_kinematics(case, x, y, orientation)
     reason, cond = pose_masks(case, kin)
     n = len(poses.time)
     disp = np.full((n, 6), np.nan)

@@ -10,7 +10,7 @@ from typing import Any
 
 from ..errors import ConfigError
 
-#: What a case name may hold: the case schema's ``name`` (it becomes a file name).
+#: What a case or sweep name may hold: the case schema's ``name`` (it becomes a file name).
 CASE_NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
 
 BASE = "base"

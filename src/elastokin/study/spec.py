@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import copy
 import functools
-import re
 import warnings
 from dataclasses import dataclass, field
 from importlib import resources
@@ -38,7 +37,7 @@ from ..model.settings import apply_overrides, read_settings
 from ..provenance import data_digest
 from .execution import DEFAULT_EXECUTION, chunks_of, execution_settings
 from .figures import Figure, figure_spec
-from .names import BASE, _override
+from .names import BASE, CASE_NAME, _override
 from .optimisation import OptimisationSpec, corner_designs, design_settings, optimisation_spec
 from .readings import Reading, build_readings
 from .sensitivity import SobolSpec, points, sample, sobol_spec
@@ -276,7 +275,7 @@ def _build_study(config: dict, config_dir: str | Path = ".",
     if not isinstance(sweep_specs, dict) or not sweep_specs:
         raise ConfigError(f"sweeps: expected a mapping of at least one sweep, got {sweep_specs!r}")
     for sweep_name, spec in sweep_specs.items():
-        if not re.match(r"^[A-Za-z0-9_.-]+$", str(sweep_name)):
+        if not CASE_NAME.match(str(sweep_name)):       # a sweep's name is a file name too
             raise ConfigError(f"sweeps: expected sweep names of letters, digits, '_', '.', '-', "
                               f"got {sweep_name!r}")
         spec = spec or {}
