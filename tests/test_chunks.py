@@ -53,11 +53,11 @@ def test_a_changed_value_changes_one_chunk():
 
 
 @pytest.mark.parametrize("n_cases, size, n_chunks", [
-    (17, 64, 1), (64, 64, 1), (65, 64, 2), (101, 64, 2), (276, 64, 6), (1000, 64, 16),
+    (9, 64, 1), (10, 64, 2), (17, 64, 2), (64, 64, 2), (65, 64, 2), (101, 64, 2), (276, 64, 6), (1000, 64, 16),
     (1025, 65, 16), (10000, 200, 50)])
 def test_auto_chunk_size_grows_as_the_root_of_the_study(n_cases, size, n_chunks):
-    # max(64, ceil(2 sqrt(n))) in an even number of chunks: a chunk's start costs about five
-    # cases; the numbers of the chunk_size documentation
+    # max(64, ceil(2 sqrt(n))) in an even number of chunks, two from ten cases: a chunk's
+    # start costs about five cases; the numbers of the chunk_size documentation
     from elastokin.study.execution import auto_chunk_size, chunks_of
 
     assert auto_chunk_size(n_cases) == size

@@ -18,6 +18,14 @@ def execution_settings(spec: dict | None) -> dict:
     return {**DEFAULT_EXECUTION, **(spec or {})}
 
 
+SPLIT_FROM = 10
+"""The fewest cases that ``chunk_size: auto`` cuts into two chunks rather than one. A chunk's
+start costs about five cases (:func:`auto_chunk_size`), so from ten cases two chunks on two
+cores end sooner than one. Measured on the paper's 17 cases (without the report's fixed
+chapters): in one chunk of 9 s, while the other core waited, the study took 38.8 and 37.9 s;
+in two chunks of 6 s, 34.2 and 35.5 s (in turn)."""
+
+
 def auto_chunk_size(n_cases: int) -> int:
     """The chunk size of ``chunk_size: auto`` for a study of ``n_cases`` cases:
     max(64, ⌈2 √n⌉).
@@ -40,16 +48,17 @@ def auto_chunk_size(n_cases: int) -> int:
 def chunks_of(sweeps: dict, cases, size: int | str) -> dict[str, tuple[str, ...]]:
     """The cases in chunks of at most ``size`` (``"auto"``: :func:`auto_chunk_size`): the
     cases in the order of the sweeps (each once; the base case last if no sweep has it), cut
-    into the fewest chunks of at most ``size`` (with ``"auto"``, an even number of them: two
-    cores end together), of equal sizes to within one, named ``cases.<k>``. A changed value
-    changes one case in place, so it changes one chunk."""
+    into the fewest chunks of at most ``size`` (with ``"auto"``, an even number of them, two
+    from :data:`SPLIT_FROM` cases: two cores end together), of equal sizes to within one,
+    named ``cases.<k>``. A changed value changes one case in place, so it changes one
+    chunk."""
     ordered = list(dict.fromkeys([*(c for sweep in sweeps.values() for c in sweep.cases),
                                   *cases]))
     auto = size == "auto"
     if auto:
         size = auto_chunk_size(len(ordered))
     n_chunks = -(-len(ordered) // size)
-    if auto and n_chunks > 1:
+    if auto and (n_chunks > 1 or len(ordered) >= SPLIT_FROM):
         # an even number of chunks: on two cores an odd one ran its last chunk alone (101
         # cases in 5 chunks: 12 s of one idle core in a 50 s study)
         n_chunks = min(n_chunks + n_chunks % 2, len(ordered))
