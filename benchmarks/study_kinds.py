@@ -89,7 +89,7 @@ def job_kinds(job: dict, chunk_shares: dict[str, dict[str, float]]) -> dict[str,
     if rule.startswith("validation"):
         return {"validation": 1.0}
     if rule.startswith("sweeps_"):
-        return {"paper sweeps" if rule == "sweeps_study" else "readings": 1.0}
+        return {"paper sweeps" if rule.startswith("sweeps_study.") else "readings": 1.0}
     if rule.startswith("figures"):
         return {RULE_KINDS.get(rule, "paper figures"): 1.0}
     return {RULE_KINDS.get(rule, rule): 1.0}

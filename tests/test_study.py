@@ -134,6 +134,13 @@ def test_reference_study_computes_every_case_once():
     assert sorted(f for names in by_sweep.values() for f in names) == sorted(study.figures)
     with pytest.raises(ConfigError, match="sweep 'nope' is not in the study"):
         study.sweep_figures("nope")
+    # the sweep jobs: each of the study's own sweeps alone, each reading's sweeps together;
+    # every sweep in exactly one job, and no job name taken twice
+    groups = study.sweep_groups
+    assert groups["study.pose"] == ("pose",) and groups["study.materials"] == ("materials",)
+    assert groups["from_rest"] == tuple(s for s in study.sweeps if s.startswith("from_rest--"))
+    assert sorted(s for names in groups.values() for s in names) == sorted(study.sweeps)
+    assert len(groups) == 4 + len(study.readings)
 
 
 def base_config(**sweeps):

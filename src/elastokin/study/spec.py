@@ -152,13 +152,17 @@ class Study:
 
     @property
     def sweep_groups(self) -> dict[str, tuple[str, ...]]:
-        """The sweeps by the job that combines them: those of each reading together
-        (``<reading>--…``), the study's own as ``study``. A sweep job costs about 2 s to start
-        (a new process and its imports), more than combining a small sweep; the default
-        study's 45 sweeps ran as 45 jobs."""
+        """The sweeps by the job that combines them: those of each reading together (group
+        ``<reading>``, for its sweeps ``<reading>--…``), each of the study's own alone (group
+        ``study.<sweep>``; a reading's name has no dot, so no group name is taken twice). A
+        sweep job costs about 2 s to start (a new process and its imports), more than
+        combining a reading's small sweep of indicators: the default study's 45 sweeps ran as
+        45 jobs. The study's own sweeps keep their cases' histories and take seconds each, so
+        two cores combine two of them at a time, and a changed sweep reruns its job alone (the
+        paper's four sweeps in one job: 5 s, in one job each: 2 s each, two at a time)."""
         groups: dict[str, list[str]] = {}
         for name in self.sweeps:
-            groups.setdefault(name.split("--", 1)[0] if "--" in name else "study",
+            groups.setdefault(name.split("--", 1)[0] if "--" in name else f"study.{name}",
                               []).append(name)
         return {group: tuple(names) for group, names in groups.items()}
 
