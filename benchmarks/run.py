@@ -10,6 +10,9 @@ Run from the repository root::
                                                   # cases from clean, `snakemake -n` up to 10,000
     python benchmarks/run.py --scale-only --scale-sizes 10,100 --scale-repeat 3
                                                   # only those, the median of 3 clean runs each
+    python benchmarks/run.py --paper-only         # only the default study's own sweeps (the
+                                                  # paper's 17 cases), with and without the
+                                                  # report's fixed chapters, 3 clean runs each
 
 Every figure is the median of several repetitions, on one core (BLAS threads pinned to 1).
 """
@@ -184,23 +187,48 @@ def scaling(kind: str, counts=(4, 8, 16, 32, 64, 128)) -> dict:
     }
 
 
-def study_time(configfile: str | None, repeat: int = 1) -> dict:
+def study_time(study: str | dict | None, repeat: int = 1) -> dict:
     """Wall time of ``snakemake --cores 2`` from a clean results directory (a new scratch
-    directory each run, the numba cache already filled): the median and every run, s."""
+    directory each run, the numba cache already filled): the median and every run, s.
+    ``study``: a study file relative to the repository, a study configuration (a mapping), or
+    None for the default study."""
     runs = []
     for _ in range(repeat):
         with tempfile.TemporaryDirectory() as tmp:
             cmd = [shutil.which("snakemake") or "snakemake", "--cores", "2", "-d", tmp, "-s",
                    str(ROOT / "Snakefile"), "--quiet"]
-            if configfile:
-                cmd += ["--config", f"study={ROOT / configfile}"]
+            if isinstance(study, dict):
+                path = Path(tmp) / "study.yaml"
+                path.write_text(json.dumps(study))      # JSON is YAML
+                cmd += ["--config", f"study={path}"]
+            elif study:
+                cmd += ["--config", f"study={ROOT / study}"]
             start = time.perf_counter()
             proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
             runs.append(time.perf_counter() - start)
             if proc.returncode != 0:
-                sys.exit(f"benchmark: the study {configfile or 'config/config.yaml'} failed "
-                         f"(exit {proc.returncode}):\n{proc.stderr[-3000:]}")
+                sys.exit(f"benchmark: the study {study if isinstance(study, str) else ''} "
+                         f"failed (exit {proc.returncode}):\n{proc.stderr[-3000:]}")
     return {"median_s": float(np.median(runs)), "runs_s": runs}
+
+
+LATER_CHAPTERS = ("sensitivity", "workspace_map", "optimisation", "readings")
+"""The parts of the default study beyond the paper's own sweeps."""
+
+
+def paper_study(chapters: list[str] | None = None) -> dict:
+    """The default study with its own sweeps only (the paper's 17 cases and 12 figures), none
+    of :data:`LATER_CHAPTERS`, and the report's fixed chapters ``chapters``
+    (``report.chapters``; None: the default, all of them)."""
+    import yaml
+
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    for key in LATER_CHAPTERS:
+        config.pop(key, None)
+    config["base_case"] = str(ROOT / "config" / config["base_case"])
+    if chapters is not None:
+        config.setdefault("report", {})["chapters"] = list(chapters)
+    return config
 
 
 def process_rate(repeat: int = 5) -> dict:
@@ -407,6 +435,10 @@ def main(argv=None) -> int:
                         help="also the scaling studies (10, 100, 1,000 cases; ~10 min)")
     parser.add_argument("--scale-only", action="store_true",
                         help="only the process, chunk and scaling figures")
+    parser.add_argument("--paper-only", action="store_true",
+                        help="only the default study's own sweeps (the paper's 17 cases), "
+                             "with the report's fixed chapters and without, from clean "
+                             "(--study-repeat runs each)")
     parser.add_argument("--scale-sizes", default="10,100,1000", metavar="N,N,...",
                         help="cases of the scaling studies (default 10,100,1000)")
     parser.add_argument("--scale-repeat", type=int, default=1, metavar="N",
@@ -432,6 +464,17 @@ def main(argv=None) -> int:
         _print_scale(out)
         Path(args.json).write_text(json.dumps(out, indent=2))
         print(f"-> {args.json}, {Path(args.json).with_name('scaling.png')}")
+        return 0
+
+    if args.paper_only:
+        out = {"machine": machine()}
+        for key, chapters in (("paper_study", None), ("paper_study_no_fixed_chapters", [])):
+            out[key] = study_time(paper_study(chapters), args.study_repeat)
+            runs = ", ".join(f"{t:.1f}" for t in out[key]["runs_s"])
+            print(f"{key.replace('_', ' ')}, snakemake --cores 2, clean: median "
+                  f"{out[key]['median_s']:.1f} s (runs: {runs})")
+        Path(args.json).write_text(json.dumps(out, indent=2))
+        print(f"-> {args.json}")
         return 0
 
     out = {"machine": machine()}
@@ -489,7 +532,7 @@ def main(argv=None) -> int:
             runs = ", ".join(f"{t:.1f}" for t in out[key]["runs_s"])
             rows.append((f"{key.replace('_', ' ')}, snakemake --cores 2, clean, median s",
                          out[key]["median_s"],
-                         ("<= 60" if key == "full_study" else "") + f"  (runs: {runs})"))
+                         ("<= 30" if key == "full_study" else "") + f"  (runs: {runs})"))
     rows.append(("whole process, reference case over 1 s of its path, s",
                  out["process_1s_path_s"], ""))
     rows.append(("whole process, marginal steps/s (1 s vs 6 s path)",

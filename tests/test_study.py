@@ -134,13 +134,23 @@ def test_reference_study_computes_every_case_once():
     assert sorted(f for names in by_sweep.values() for f in names) == sorted(study.figures)
     with pytest.raises(ConfigError, match="sweep 'nope' is not in the study"):
         study.sweep_figures("nope")
-    # the sweep jobs: each of the study's own sweeps alone, each reading's sweeps together;
-    # every sweep in exactly one job, and no job name taken twice
+    # the sweep jobs: the study's own sweeps in two of about equal cases (1 + 5 + 5 against
+    # 9), each reading's sweeps together; every sweep in exactly one job
     groups = study.sweep_groups
-    assert groups["study.pose"] == ("pose",) and groups["study.materials"] == ("materials",)
+    assert groups["study.0"] == ("pose", "platform_mass", "link_radius")
+    assert groups["study.1"] == ("materials",)
     assert groups["from_rest"] == tuple(s for s in study.sweeps if s.startswith("from_rest--"))
     assert sorted(s for names in groups.values() for s in names) == sorted(study.sweeps)
-    assert len(groups) == 4 + len(study.readings)
+    assert len(groups) == 2 + len(study.readings)
+
+
+@pytest.mark.parametrize("sizes, cut", [
+    ([], 0), ([7], 1), ([1, 1], 1), ([1, 5, 5, 9], 3), ([9, 1, 5, 5], 2), ([10, 1, 1], 1),
+    ([1, 1, 10], 2)])
+def test_the_study_sweeps_are_cut_into_halves_of_closest_sums(sizes, cut):
+    from elastokin.study.spec import _halves
+
+    assert _halves(sizes) == cut
 
 
 def base_config(**sweeps):

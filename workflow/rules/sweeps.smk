@@ -1,7 +1,7 @@
 # Sweeps: the cases of each sweep concatenated along its parameters and their trend indicators
 # (a dataset and a table a sweep; one job for the sweeps of each reading, since a job's start
-# costs more than a small sweep, and one for each of the study's own), then the study's table
-# and the paper's claims tested on them.
+# costs more than a small sweep, and two for the study's own, one for each core), then the
+# study's table and the paper's claims tested on them.
 
 
 for group_name, group_sweeps in STUDY.sweep_groups.items():

@@ -153,17 +153,23 @@ class Study:
     @property
     def sweep_groups(self) -> dict[str, tuple[str, ...]]:
         """The sweeps by the job that combines them: those of each reading together (group
-        ``<reading>``, for its sweeps ``<reading>--…``), each of the study's own alone (group
-        ``study.<sweep>``; a reading's name has no dot, so no group name is taken twice). A
-        sweep job costs about 2 s to start (a new process and its imports), more than
+        ``<reading>``, for its sweeps ``<reading>--…``), and the study's own in two jobs of
+        about equal numbers of cases, in their order (groups ``study.0`` and ``study.1``; one
+        for a single sweep; a reading's name has no dot, so no group name is taken twice).
+
+        A sweep job costs about 2 s to start (a new process and its imports), more than
         combining a reading's small sweep of indicators: the default study's 45 sweeps ran as
-        45 jobs. The study's own sweeps keep their cases' histories and take seconds each, so
-        two cores combine two of them at a time, and a changed sweep reruns its job alone (the
-        paper's four sweeps in one job: 5 s, in one job each: 2 s each, two at a time)."""
+        45 jobs. The study's own sweeps keep their cases' histories and take seconds each; in
+        one job, on one core, they held back every figure (the paper's four: 5 s), so two
+        cores now combine them in two halves. One job a sweep would pay two more starts for
+        no more cores."""
         groups: dict[str, list[str]] = {}
+        own = [name for name in self.sweeps if "--" not in name]
+        half = _halves([len(self.sweeps[name].cases) for name in own])
         for name in self.sweeps:
-            groups.setdefault(name.split("--", 1)[0] if "--" in name else f"study.{name}",
-                              []).append(name)
+            group = (name.split("--", 1)[0] if "--" in name else
+                     f"study.{int(own.index(name) >= half)}")
+            groups.setdefault(group, []).append(name)
         return {group: tuple(names) for group, names in groups.items()}
 
     def figure(self, name: str) -> Figure:
@@ -412,3 +418,17 @@ def study_meta(study: Study) -> dict:
         "sweep_parameters": study.sweep_parameters(),
         "n_cases": len(study.cases),
     }
+
+
+def _halves(sizes: list[int]) -> int:
+    """Where to cut items of ``sizes`` (in order) into two parts of the closest sums: the
+    first index of the second part (1 … n − 1; n for fewer than two items)."""
+    if len(sizes) < 2:
+        return len(sizes)
+    total, best, cut, running = sum(sizes), None, 1, 0
+    for k in range(1, len(sizes)):
+        running += sizes[k - 1]
+        gap = abs(total - 2 * running)
+        if best is None or gap < best:
+            best, cut = gap, k
+    return cut
