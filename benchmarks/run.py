@@ -207,8 +207,10 @@ def study_time(study: str | dict | None, repeat: int = 1) -> dict:
             proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
             runs.append(time.perf_counter() - start)
             if proc.returncode != 0:
-                sys.exit(f"benchmark: the study {study if isinstance(study, str) else ''} "
-                         f"failed (exit {proc.returncode}):\n{proc.stderr[-3000:]}")
+                name = (study if isinstance(study, str) else
+                        "config/config.yaml" if study is None else "given as a mapping")
+                sys.exit(f"benchmark: the study {name} failed (exit {proc.returncode}):\n"
+                         f"{proc.stderr[-3000:]}")
     return {"median_s": float(np.median(runs)), "runs_s": runs}
 
 

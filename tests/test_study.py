@@ -148,9 +148,9 @@ def test_reference_study_computes_every_case_once():
     ([], 0), ([7], 1), ([1, 1], 1), ([1, 5, 5, 9], 3), ([9, 1, 5, 5], 2), ([10, 1, 1], 1),
     ([1, 1, 10], 2)])
 def test_the_study_sweeps_are_cut_into_halves_of_closest_sums(sizes, cut):
-    from elastokin.study.spec import _halves
+    from elastokin.study.execution import halves
 
-    assert _halves(sizes) == cut
+    assert halves(sizes) == cut
 
 
 def base_config(**sweeps):

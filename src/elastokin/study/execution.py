@@ -70,3 +70,13 @@ def chunks_of(sweeps: dict, cases, size: int | str) -> dict[str, tuple[str, ...]
         chunks[f"cases.{k}"] = tuple(ordered[start:stop])
         start = stop
     return chunks
+
+
+def halves(sizes: list[int]) -> int:
+    """Where to cut items of ``sizes`` (in their order) into two parts of the closest sums:
+    the first index of the second part (1 … n − 1; n for fewer than two items, all in one)."""
+    if len(sizes) < 2:
+        return len(sizes)
+    total = sum(sizes)
+    # the first of the closest cuts: |total − 2 × (sum of the first k)| smallest
+    return min(range(1, len(sizes)), key=lambda k: abs(total - 2 * sum(sizes[:k])))

@@ -35,7 +35,7 @@ from ..model.grid import MASK_REASONS, grid_masks
 from ..model.schema import validate_against
 from ..model.settings import apply_overrides, read_settings
 from ..provenance import data_digest
-from .execution import DEFAULT_EXECUTION, chunks_of, execution_settings
+from .execution import DEFAULT_EXECUTION, chunks_of, execution_settings, halves
 from .figures import Figure, figure_spec
 from .names import BASE, CASE_NAME, _override
 from .optimisation import OptimisationSpec, corner_designs, design_settings, optimisation_spec
@@ -163,13 +163,12 @@ class Study:
         one job, on one core, they held back every figure (the paper's four: 5 s), so two
         cores now combine them in two halves. One job a sweep would pay two more starts for
         no more cores."""
-        groups: dict[str, list[str]] = {}
         own = [name for name in self.sweeps if "--" not in name]
-        half = _halves([len(self.sweeps[name].cases) for name in own])
+        cut = halves([len(self.sweeps[name].cases) for name in own])
+        own_group = {name: f"study.{int(k >= cut)}" for k, name in enumerate(own)}
+        groups: dict[str, list[str]] = {}
         for name in self.sweeps:
-            group = (name.split("--", 1)[0] if "--" in name else
-                     f"study.{int(own.index(name) >= half)}")
-            groups.setdefault(group, []).append(name)
+            groups.setdefault(own_group.get(name) or name.split("--", 1)[0], []).append(name)
         return {group: tuple(names) for group, names in groups.items()}
 
     def figure(self, name: str) -> Figure:
@@ -418,17 +417,3 @@ def study_meta(study: Study) -> dict:
         "sweep_parameters": study.sweep_parameters(),
         "n_cases": len(study.cases),
     }
-
-
-def _halves(sizes: list[int]) -> int:
-    """Where to cut items of ``sizes`` (in order) into two parts of the closest sums: the
-    first index of the second part (1 … n − 1; n for fewer than two items)."""
-    if len(sizes) < 2:
-        return len(sizes)
-    total, best, cut, running = sum(sizes), None, 1, 0
-    for k in range(1, len(sizes)):
-        running += sizes[k - 1]
-        gap = abs(total - 2 * running)
-        if best is None or gap < best:
-            best, cut = gap, k
-    return cut
